@@ -1,0 +1,184 @@
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
+//! Firing strengths: antecedent programs, and the activation methods of rule blocks.
+
+use super::*;
+
+impl Plan {
+    /// A rule's antecedent grade: `and` chains folded directly (the interpreter's
+    /// operations in its order, without the stack), other programs interpreted.
+    #[inline]
+    pub(super) fn rule_grade(
+        &self,
+        rule: &RulePlan,
+        block: &BlockPlan,
+        scratch: &mut Scratch,
+    ) -> Interval {
+        if rule.chain {
+            let slots = &self.rule_slots[rule.slots.start as usize..rule.slots.end as usize];
+            let (mut lo, mut hi) = (
+                scratch.mu_lo[slots[0] as usize],
+                scratch.mu_hi[slots[0] as usize],
+            );
+            for &slot in &slots[1..] {
+                lo = block.and.apply(lo, scratch.mu_lo[slot as usize]);
+                hi = block.and.apply(hi, scratch.mu_hi[slot as usize]);
+            }
+            return Interval::new(lo, hi);
+        }
+        self.run(
+            &self.ops[rule.ops.start as usize..rule.ops.end as usize],
+            block,
+            scratch,
+        )
+    }
+
+    /// Computes the firing strengths of a block's rules, then applies its activation.
+    pub(super) fn fire_block(&self, block: &BlockPlan, scratch: &mut Scratch) {
+        for rule_idx in block.rules.clone() {
+            let rule = &self.rules[rule_idx as usize];
+            let grade = self.rule_grade(rule, block, scratch);
+            scratch.w_lo[rule_idx as usize] = rule.weight * ordered_lower(grade);
+            scratch.w_hi[rule_idx as usize] = rule.weight * grade.upper;
+        }
+        let range = block.rules.start as usize..block.rules.end as usize;
+        activate(block.activation, range, scratch);
+    }
+
+    /// Runs an antecedent program on interval grades (type-1 grades are degenerate
+    /// intervals, so one interpreter serves both).
+    #[inline]
+    pub(crate) fn run(&self, program: &[Op], block: &BlockPlan, scratch: &mut Scratch) -> Interval {
+        let (lo, hi) = (&mut scratch.stack_lo, &mut scratch.stack_hi);
+        let mut top = 0usize;
+        for &op in program {
+            match op {
+                Op::Load(slot) => {
+                    lo[top] = scratch.mu_lo[slot as usize];
+                    hi[top] = scratch.mu_hi[slot as usize];
+                    top += 1;
+                }
+                Op::Hedge(hedge) => {
+                    let g = apply_hedge(hedge, Interval::new(lo[top - 1], hi[top - 1]));
+                    lo[top - 1] = g.lower;
+                    hi[top - 1] = g.upper;
+                }
+                Op::Not => {
+                    let l = lo[top - 1];
+                    lo[top - 1] = 1.0 - hi[top - 1];
+                    hi[top - 1] = 1.0 - l;
+                }
+                Op::And => {
+                    top -= 1;
+                    lo[top - 1] = block.and.apply(lo[top - 1], lo[top]);
+                    hi[top - 1] = block.and.apply(hi[top - 1], hi[top]);
+                }
+                Op::Or => {
+                    top -= 1;
+                    lo[top - 1] = block.or.apply(lo[top - 1], lo[top]);
+                    hi[top - 1] = block.or.apply(hi[top - 1], hi[top]);
+                }
+            }
+        }
+        debug_assert_eq!(top, 1, "a compiled antecedent leaves one value");
+        Interval::new(lo[0], hi[0])
+    }
+}
+
+/// The lower end of a firing grade, at most the upper end. The norms are monotonic, but
+/// the rounding of Hamacher's and Einstein's products is not: the lower grade can come out
+/// an ulp above the upper one, which the type reducers' invariant forbids. NaN passes.
+#[inline]
+pub(crate) fn ordered_lower(grade: Interval) -> f64 {
+    if grade.lower > grade.upper {
+        grade.upper
+    } else {
+        grade.lower
+    }
+}
+
+/// Applies a block's activation method to its rules' strengths (selection by the upper
+/// strength in IT2 systems; unselected rules get `[0, 0]`).
+pub(crate) fn activate(activation: Activation, range: Range<usize>, scratch: &mut Scratch) {
+    let (w_lo, w_hi) = (
+        &mut scratch.w_lo[range.clone()],
+        &mut scratch.w_hi[range.clone()],
+    );
+    let clear = |i: usize, w_lo: &mut [f64], w_hi: &mut [f64]| {
+        w_lo[i] = 0.0;
+        w_hi[i] = 0.0;
+    };
+    match activation {
+        Activation::General => {}
+        Activation::Proportional => {
+            let sum: f64 = w_hi.iter().sum();
+            if sum > 0.0 {
+                for (lo, hi) in w_lo.iter_mut().zip(w_hi.iter_mut()) {
+                    *lo /= sum;
+                    *hi /= sum;
+                }
+            }
+        }
+        Activation::Threshold {
+            comparison,
+            threshold,
+        } => {
+            for i in 0..w_hi.len() {
+                if !comparison.holds(w_hi[i], threshold) {
+                    clear(i, w_lo, w_hi);
+                }
+            }
+        }
+        Activation::First { count, threshold } | Activation::Last { count, threshold } => {
+            let n = w_hi.len();
+            let mut activated = 0usize;
+            for k in 0..n {
+                let i = if matches!(activation, Activation::First { .. }) {
+                    k
+                } else {
+                    n - 1 - k
+                };
+                if activated < count && w_hi[i] > 0.0 && w_hi[i] >= threshold {
+                    activated += 1;
+                } else {
+                    clear(i, w_lo, w_hi);
+                }
+            }
+        }
+        Activation::Highest { count } | Activation::Lowest { count } => {
+            let highest = matches!(activation, Activation::Highest { .. });
+            let order = &mut scratch.order[range];
+            // Rank the fired rules; ties keep rule order.
+            let mut n_fired = 0;
+            for i in 0..w_hi.len() {
+                if w_hi[i] > 0.0 {
+                    order[n_fired] = i as u32;
+                    n_fired += 1;
+                }
+            }
+            let ranked = &mut order[..n_fired];
+            for i in 1..ranked.len() {
+                let current = ranked[i];
+                let key = w_hi[current as usize];
+                let mut j = i;
+                while j > 0 && {
+                    let other = w_hi[ranked[j - 1] as usize];
+                    if highest {
+                        other < key
+                    } else {
+                        other > key
+                    }
+                } {
+                    ranked[j] = ranked[j - 1];
+                    j -= 1;
+                }
+                ranked[j] = current;
+            }
+            for (rank, &i) in ranked.iter().enumerate() {
+                if rank >= count {
+                    clear(i as usize, w_lo, w_hi);
+                }
+            }
+        }
+    }
+}

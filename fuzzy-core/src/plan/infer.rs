@@ -1,0 +1,345 @@
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
+//! From firing strengths to outputs: Mamdani aggregation and defuzzification,
+//! weighted averages, Tsukamoto, and centre-of-sets type reduction.
+
+use super::*;
+use crate::defuzz;
+use crate::reduce::{SortedFirings, NO_SWITCH};
+
+impl Plan {
+    /// Infers one output from the firing strengths.
+    pub(crate) fn infer(&self, output: &OutputPlan, scratch: &mut Scratch) -> Reduced {
+        let links = &self.links[output.links.start as usize..output.links.end as usize];
+        match &output.kind {
+            OutputKind::MamdaniExact(exact) => point_reduced(exact.defuzzify(
+                (output.min, output.max),
+                links.iter().map(|link| {
+                    (
+                        link.term,
+                        scratch.w_hi[link.rule as usize],
+                        link.implication,
+                    )
+                }),
+                &mut scratch.exact,
+            )),
+            OutputKind::Mamdani {
+                defuzzifier,
+                points,
+                aggregation,
+                grid,
+                reducer,
+            } => {
+                let xs = &self.grids[grid.start as usize..grid.end as usize];
+                let n = xs.len();
+                let (agg_lo, agg_hi) = (&mut scratch.agg_lo[..n], &mut scratch.agg_hi[..n]);
+                agg_lo.fill(aggregation.identity());
+                agg_hi.fill(aggregation.identity());
+                let mut fired = false;
+                for link in links {
+                    let (w_lo, w_hi) = (
+                        scratch.w_lo[link.rule as usize],
+                        scratch.w_hi[link.rule as usize],
+                    );
+                    // T(0, x) = 0 and S(s, 0) = s for every norm: unfired rules change nothing.
+                    if !(w_hi > 0.0) {
+                        continue;
+                    }
+                    fired = true;
+                    let set = link.set as usize..link.set as usize + n;
+                    aggregate(
+                        *aggregation,
+                        link.implication,
+                        w_hi,
+                        &self.set_hi[set.clone()],
+                        agg_hi,
+                    );
+                    if self.kind == SystemType::Interval2 {
+                        aggregate(
+                            *aggregation,
+                            link.implication,
+                            w_lo,
+                            &self.set_lo[set],
+                            agg_lo,
+                        );
+                    }
+                }
+                if !fired {
+                    return nan_reduced();
+                }
+                match self.kind {
+                    SystemType::Type1 => {
+                        point_reduced(defuzz::defuzzify(*defuzzifier, *points, xs, agg_hi))
+                    }
+                    SystemType::Interval2 => reducer.reduce(&SortedFirings {
+                        left_c: xs,
+                        left_lo: agg_lo,
+                        left_hi: agg_hi,
+                        right_c: xs,
+                        right_lo: agg_lo,
+                        right_hi: agg_hi,
+                    }),
+                }
+            }
+            OutputKind::Sugeno {
+                weighted_sum,
+                grouping,
+                consequents,
+                reducer,
+                orders,
+                ..
+            } => match self.kind {
+                SystemType::Type1 => {
+                    let x = &scratch.x;
+                    weighted(
+                        links,
+                        *grouping,
+                        *weighted_sum,
+                        scratch.w_hi.as_slice(),
+                        &mut scratch.group_hi,
+                        |term| consequents[term].eval(x).lower,
+                    )
+                }
+                SystemType::Interval2 => self.center_of_sets(
+                    links,
+                    *grouping,
+                    consequents,
+                    *reducer,
+                    orders.as_ref(),
+                    scratch,
+                ),
+            },
+            OutputKind::Tsukamoto {
+                weighted_sum,
+                grouping,
+                sets,
+            } => {
+                // The inverse at the strength: each rule's crisp conclusion (fuzzylite's
+                // `Term::tsukamoto`). With grouping, one strength per term.
+                let (min, max) = (output.min, output.max);
+                let mut sum_w = 0.0;
+                let mut sum_wz = 0.0;
+                if let Some(s) = grouping {
+                    let groups = &mut scratch.group_hi[..sets.len()];
+                    groups.fill(s.identity());
+                    for link in links {
+                        let g = &mut groups[link.term as usize];
+                        *g = s.apply(*g, scratch.w_hi[link.rule as usize]);
+                    }
+                    for (term, &w) in groups.iter().enumerate() {
+                        if w > 0.0 {
+                            sum_w += w;
+                            sum_wz += w * sets[term].tsukamoto(w, min, max);
+                        }
+                    }
+                } else {
+                    for link in links {
+                        let w = scratch.w_hi[link.rule as usize];
+                        if w > 0.0 {
+                            sum_w += w;
+                            sum_wz += w * sets[link.term as usize].tsukamoto(w, min, max);
+                        }
+                    }
+                }
+                finish_weighted(sum_w, sum_wz, *weighted_sum)
+            }
+        }
+    }
+
+    /// Centre-of-sets type reduction of an IT2 Sugeno output.
+    fn center_of_sets(
+        &self,
+        links: &[Link],
+        grouping: Option<SNorm>,
+        consequents: &[Consequent],
+        reducer: TypeReducer,
+        orders: Option<&(Range<u32>, Range<u32>)>,
+        scratch: &mut Scratch,
+    ) -> Reduced {
+        // Points: one per term when grouped, else one per link. Gather their firing
+        // intervals and consequent intervals.
+        let n = if let Some(s) = grouping {
+            let n = consequents.len();
+            scratch.group_lo[..n].fill(s.identity());
+            scratch.group_hi[..n].fill(s.identity());
+            for link in links {
+                let term = link.term as usize;
+                scratch.group_lo[term] =
+                    s.apply(scratch.group_lo[term], scratch.w_lo[link.rule as usize]);
+                scratch.group_hi[term] =
+                    s.apply(scratch.group_hi[term], scratch.w_hi[link.rule as usize]);
+            }
+            for term in 0..n {
+                let c = consequents[term].eval(&scratch.x);
+                scratch.c_lo[term] = c.lower;
+                scratch.c_hi[term] = c.upper;
+                scratch.agg_lo[term] = scratch.group_lo[term];
+                scratch.agg_hi[term] = scratch.group_hi[term];
+            }
+            n
+        } else {
+            for (point, link) in links.iter().enumerate() {
+                let c = consequents[link.term as usize].eval(&scratch.x);
+                scratch.c_lo[point] = c.lower;
+                scratch.c_hi[point] = c.upper;
+                scratch.agg_lo[point] = scratch.w_lo[link.rule as usize];
+                scratch.agg_hi[point] = scratch.w_hi[link.rule as usize];
+            }
+            links.len()
+        };
+        if !scratch.agg_hi[..n].iter().any(|&w| w > 0.0) {
+            return nan_reduced();
+        }
+        let (left, right): (&[u32], &[u32]) = match orders {
+            Some((left, right)) => (
+                &self.orders[left.start as usize..left.end as usize],
+                &self.orders[right.start as usize..right.end as usize],
+            ),
+            None => {
+                // Input-dependent consequents: sort this call's points (insertion sort, no
+                // allocation; n is the number of rules or terms).
+                sort_indices(&mut scratch.sort_left[..n], &scratch.c_lo[..n]);
+                sort_indices(&mut scratch.sort_right[..n], &scratch.c_hi[..n]);
+                (&scratch.sort_left[..n], &scratch.sort_right[..n])
+            }
+        };
+        let [left_c, left_lo, left_hi, right_c, right_lo, right_hi] = &mut scratch.sorted;
+        for (k, &p) in left.iter().enumerate() {
+            left_c[k] = scratch.c_lo[p as usize];
+            left_lo[k] = scratch.agg_lo[p as usize];
+            left_hi[k] = scratch.agg_hi[p as usize];
+        }
+        for (k, &p) in right.iter().enumerate() {
+            right_c[k] = scratch.c_hi[p as usize];
+            right_lo[k] = scratch.agg_lo[p as usize];
+            right_hi[k] = scratch.agg_hi[p as usize];
+        }
+        reducer.reduce(&SortedFirings {
+            left_c: &left_c[..n],
+            left_lo: &left_lo[..n],
+            left_hi: &left_hi[..n],
+            right_c: &right_c[..n],
+            right_lo: &right_lo[..n],
+            right_hi: &right_hi[..n],
+        })
+    }
+}
+
+/// `agg = S(agg, I(w, set))` pointwise. The usual max-min and max-product pairs are
+/// spelled out (with `norm.rs`'s NaN rules) so that the loop over the grid vectorizes.
+#[inline]
+fn aggregate(aggregation: SNorm, implication: TNorm, w: f64, set: &[f64], agg: &mut [f64]) {
+    #[inline(always)]
+    fn max_nan(a: f64, b: f64) -> f64 {
+        let m = if a > b { a } else { b };
+        if a.is_nan() || b.is_nan() {
+            f64::NAN
+        } else {
+            m
+        }
+    }
+    #[inline(always)]
+    fn min_nan(a: f64, b: f64) -> f64 {
+        let m = if a < b { a } else { b };
+        if a.is_nan() || b.is_nan() {
+            f64::NAN
+        } else {
+            m
+        }
+    }
+    match (aggregation, implication) {
+        (SNorm::Maximum, TNorm::Minimum) => {
+            for (a, &s) in agg.iter_mut().zip(set) {
+                *a = max_nan(*a, min_nan(w, s));
+            }
+        }
+        (SNorm::Maximum, TNorm::Product) => {
+            for (a, &s) in agg.iter_mut().zip(set) {
+                *a = max_nan(*a, w * s);
+            }
+        }
+        _ => {
+            for (a, &s) in agg.iter_mut().zip(set) {
+                *a = aggregation.apply(*a, implication.apply(w, s));
+            }
+        }
+    }
+}
+
+/// Type-1 weighted average or sum over links, optionally grouping strengths by term.
+#[inline]
+fn weighted(
+    links: &[Link],
+    grouping: Option<SNorm>,
+    weighted_sum: bool,
+    w: &[f64],
+    groups: &mut [f64],
+    mut value_of_term: impl FnMut(usize) -> f64,
+) -> Reduced {
+    let mut sum_w = 0.0;
+    let mut sum_wz = 0.0;
+    if let Some(s) = grouping {
+        let n_terms = groups.len();
+        groups.fill(s.identity());
+        for link in links {
+            let g = &mut groups[link.term as usize];
+            *g = s.apply(*g, w[link.rule as usize]);
+        }
+        for (term, &g) in groups.iter().enumerate().take(n_terms) {
+            if g > 0.0 {
+                sum_w += g;
+                sum_wz += g * value_of_term(term);
+            }
+        }
+    } else {
+        for link in links {
+            let g = w[link.rule as usize];
+            if g > 0.0 {
+                sum_w += g;
+                sum_wz += g * value_of_term(link.term as usize);
+            }
+        }
+    }
+    finish_weighted(sum_w, sum_wz, weighted_sum)
+}
+
+#[inline]
+pub(super) fn finish_weighted(sum_w: f64, sum_wz: f64, weighted_sum: bool) -> Reduced {
+    if !(sum_w > 0.0) {
+        return nan_reduced();
+    }
+    point_reduced(if weighted_sum { sum_wz } else { sum_wz / sum_w })
+}
+
+#[inline]
+fn point_reduced(y: f64) -> Reduced {
+    Reduced {
+        y,
+        y_l: y,
+        y_r: y,
+        l: NO_SWITCH,
+        r: NO_SWITCH,
+    }
+}
+
+#[inline]
+fn nan_reduced() -> Reduced {
+    point_reduced(f64::NAN)
+}
+
+/// Sorts `indices` (filled with 0..n) by `keys`, ascending; stable.
+fn sort_indices(indices: &mut [u32], keys: &[f64]) {
+    for (i, slot) in indices.iter_mut().enumerate() {
+        *slot = i as u32;
+    }
+    for i in 1..indices.len() {
+        let current = indices[i];
+        let key = keys[current as usize];
+        let mut j = i;
+        while j > 0 && keys[indices[j - 1] as usize] > key {
+            indices[j] = indices[j - 1];
+            j -= 1;
+        }
+        indices[j] = current;
+    }
+}
