@@ -1118,6 +1118,18 @@ fn exact_search<const LEFT: bool>(
             found[l] = u64::from(valid);
         }
     }
+    // The scalar plan leaves unfired points (upper strength 0) out of the reduction, so
+    // only the switch points it tries count here: fired points, and on the right not the
+    // first fired one (the scalar code adds that one apart, for the all-upper sums).
+    let mut first_fired = [n; LANES];
+    if !LEFT {
+        for i in (0..n).rev() {
+            let hi = &scratch.w_hi[rules[i] as usize];
+            for l in lanes.clone() {
+                first_fired[l] = if hi[l] != 0.0 { i } else { first_fired[l] };
+            }
+        }
+    }
     // Left: n steps (i = 0..n); right: n - 1 steps (i = n - 1..1) then index 0 apart.
     let steps = if LEFT { n } else { n - 1 };
     for step in 0..steps {
@@ -1131,7 +1143,8 @@ fn exact_search<const LEFT: bool>(
             num[l] += d * c[i];
             den[l] += d;
             let v = num[l] / den[l];
-            let better = if LEFT { v < best[l] } else { v > best[l] };
+            let tried = hi[l] != 0.0 && (LEFT || i > first_fired[l]);
+            let better = tried && if LEFT { v < best[l] } else { v > best[l] };
             best[l] = if better { v } else { best[l] };
             found[l] |= u64::from(better);
         }

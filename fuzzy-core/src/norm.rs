@@ -259,7 +259,7 @@ impl Hedge {
 
 /// min that propagates NaN (f64::min would drop it).
 #[inline]
-fn min_nan(a: f64, b: f64) -> f64 {
+pub(crate) fn min_nan(a: f64, b: f64) -> f64 {
     if a.is_nan() || b.is_nan() {
         f64::NAN
     } else if a < b {

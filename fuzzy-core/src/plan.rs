@@ -16,6 +16,7 @@ mod fire;
 mod infer;
 mod scratch;
 mod sparse;
+mod table;
 
 pub(crate) use compile::apply_hedge;
 pub(crate) use fire::{activate, ordered_lower};
@@ -72,6 +73,9 @@ pub struct Plan {
     pub(crate) sparse: Option<Sparse>,
     /// Whether [`Plan::eval`] uses `sparse` (see [`Plan::set_sparse`]).
     pub(crate) sparse_on: bool,
+    /// The rule table, when the rules are one complete grid (fired by `fire_table`
+    /// instead of `fire_sparse` when sparse activation is on).
+    pub(crate) table: Option<table::Table>,
 }
 
 #[derive(Clone, Debug)]
@@ -318,6 +322,16 @@ impl Plan {
         self.sparse_on && self.sparse.is_some()
     }
 
+    /// True when the rules are one complete table over the inputs (one `General` block,
+    /// every rule an `and` of one term of each input, every combination once, in table
+    /// order; each input's term supports sorted at both ends). Such plans fire only the
+    /// box of rules around the point, with the fast kernels when recording is off (see
+    /// [`Scratch::set_recording`]).
+    #[must_use]
+    pub fn is_rule_table(&self) -> bool {
+        self.table.is_some()
+    }
+
     /// Sets the type reducer of every IT2 output (the CLI's `--reducer`).
     pub fn set_reducer(&mut self, new: TypeReducer) {
         for output in &mut self.outputs {
@@ -366,6 +380,7 @@ impl Plan {
         } else {
             None
         };
+        let table = sparse.and(self.table.as_ref());
         for (input_idx, (plan, &value)) in self.inputs.iter().zip(inputs).enumerate() {
             let x = if value.is_nan() {
                 outputs.fill(f64::NAN);
@@ -389,6 +404,9 @@ impl Plan {
                 value
             };
             scratch.x[input_idx] = x;
+            if table.is_some() {
+                continue;
+            }
             match sparse.and_then(|tables| tables.inputs[input_idx].as_ref()) {
                 Some(table) => self.sparse_memberships(input_idx, table, x, scratch),
                 None => {
@@ -400,9 +418,18 @@ impl Plan {
                 }
             }
         }
-        match sparse {
-            Some(tables) => self.fire_sparse(tables, scratch),
-            None => {
+        if let (Some(table), false) = (table, scratch.recording) {
+            if let Some(reduced) = self.eval_pair(table, scratch) {
+                let mut result = Ok(());
+                self.publish(0, reduced, scratch, outputs, &mut result);
+                return result;
+            }
+        }
+        let mut fused = None;
+        match (sparse, table) {
+            (Some(_), Some(table)) => fused = self.fire_table(table, scratch),
+            (Some(tables), None) => self.fire_sparse(tables, scratch),
+            (None, _) => {
                 for block in &self.blocks {
                     self.fire_block(block, scratch);
                 }
@@ -411,33 +438,51 @@ impl Plan {
         }
         let mut result = Ok(());
         for (output_idx, output) in self.outputs.iter().enumerate() {
-            let reduced = match sparse {
-                Some(tables) => self.infer_sparse(output_idx, output, tables, scratch),
-                None => self.infer(output, scratch),
+            let reduced = match (sparse, table) {
+                (Some(tables), Some(table)) => {
+                    self.infer_table(output_idx, output, table, tables, fused, scratch)
+                }
+                (Some(tables), None) => self.infer_sparse(output_idx, output, tables, scratch),
+                (None, _) => self.infer(output, scratch),
             };
-            scratch.reduced[output_idx] = reduced;
-            let mut y = reduced.y;
-            if y.is_nan() {
-                y = match output.no_fire {
-                    NoFire::Nan => f64::NAN,
-                    NoFire::MidRange => 0.5 * (output.min + output.max),
-                    NoFire::Value(v) => v,
-                    NoFire::Previous => scratch.previous[output_idx],
-                    NoFire::Error => {
-                        if result.is_ok() {
-                            result = Err(EvalError::NoRuleFired { output: output_idx });
-                        }
-                        f64::NAN
-                    }
-                };
-            }
-            if output.lock_range && !y.is_nan() {
-                y = y.clamp(output.min, output.max);
-            }
-            scratch.previous[output_idx] = y;
-            outputs[output_idx] = y;
+            self.publish(output_idx, reduced, scratch, outputs, &mut result);
         }
         result
+    }
+
+    /// Writes an output from its reduction: the no-fire policy, the range lock, and
+    /// `previous`; the first refusal goes to `result`.
+    #[inline]
+    fn publish(
+        &self,
+        output_idx: usize,
+        reduced: Reduced,
+        scratch: &mut Scratch,
+        outputs: &mut [f64],
+        result: &mut core::result::Result<(), EvalError>,
+    ) {
+        let output = &self.outputs[output_idx];
+        scratch.reduced[output_idx] = reduced;
+        let mut y = reduced.y;
+        if y.is_nan() {
+            y = match output.no_fire {
+                NoFire::Nan => f64::NAN,
+                NoFire::MidRange => 0.5 * (output.min + output.max),
+                NoFire::Value(v) => v,
+                NoFire::Previous => scratch.previous[output_idx],
+                NoFire::Error => {
+                    if result.is_ok() {
+                        *result = Err(EvalError::NoRuleFired { output: output_idx });
+                    }
+                    f64::NAN
+                }
+            };
+        }
+        if output.lock_range && !y.is_nan() {
+            y = y.clamp(output.min, output.max);
+        }
+        scratch.previous[output_idx] = y;
+        outputs[output_idx] = y;
     }
 
     /// The grade of the term in `slot` at `x` (type-1 systems evaluate the upper function

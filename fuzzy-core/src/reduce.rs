@@ -283,6 +283,14 @@ impl TypeReducer {
         (!reduced.y.is_nan()).then_some(reduced)
     }
 
+    /// True when points whose upper (hence lower) firing is 0 cannot change the result,
+    /// so that a plan may leave them out: every method but the Wu-Mendel bounds, whose
+    /// formulas read the extreme consequents whether they fired or not.
+    #[must_use]
+    pub fn ignores_unfired(&self) -> bool {
+        !matches!(self, TypeReducer::WuMendel)
+    }
+
     /// True when the method yields an interval `[y_l, y_r]` (not only a point).
     #[must_use]
     pub fn gives_interval(&self) -> bool {

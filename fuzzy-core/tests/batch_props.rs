@@ -40,8 +40,21 @@ impl Rng {
 /// A random input term over [-1, 1]: triangles and trapezoids mostly (the lane kernels),
 /// Gaussians sometimes; narrow ones leave gaps where no rule fires.
 fn random_term(rng: &mut Rng, kind: SystemType, peak: f64) -> IntervalMf {
-    let (left, right) = (rng.range(0.05, 0.8), rng.range(0.05, 0.8));
-    let upper = match rng.below(5) {
+    let widths = (rng.range(0.05, 0.8), rng.range(0.05, 0.8));
+    let shape = rng.below(5);
+    random_term_of(rng, kind, peak, widths, shape)
+}
+
+/// A random term around `peak` with the side widths and the shape (0..5) given.
+fn random_term_of(
+    rng: &mut Rng,
+    kind: SystemType,
+    peak: f64,
+    widths: (f64, f64),
+    shape: usize,
+) -> IntervalMf {
+    let (left, right) = widths;
+    let upper = match shape {
         0 | 1 => Mf::triangle(peak - left, peak, peak + right),
         2 => {
             let top = rng.range(0.0, 0.3);
@@ -123,6 +136,12 @@ fn random_antecedent(rng: &mut Rng, inputs: &[(InputId, usize)]) -> Antecedent {
 
 /// A random system; `None` when it does not validate (e.g. an option the kind forbids).
 fn random_system(seed: u64) -> Option<System> {
+    random_system_of(seed, false)
+}
+
+/// A random system; with `pure_table`, its rules are one complete table over all inputs
+/// (in a random nesting and a random, shared condition order), in one `General` block.
+fn random_system_of(seed: u64, pure_table: bool) -> Option<System> {
     let mut rng = Rng(seed);
     let kind = if rng.chance(0.5) {
         SystemType::Type1
@@ -136,20 +155,37 @@ fn random_system(seed: u64) -> Option<System> {
         NanInput::Error
     };
     let mut inputs = Vec::new();
-    for i in 0..1 + rng.below(3) {
+    let n_inputs = if pure_table {
+        2 + rng.below(2)
+    } else {
+        1 + rng.below(3)
+    };
+    for i in 0..n_inputs {
         let n_terms = 2 + rng.below(4);
         let mut input = Input::new(format!("x{i}"), -1.0, 1.0).with_out_of_range(rng.pick(&[
             OutOfRange::AsIs,
             OutOfRange::Clamp,
             OutOfRange::Error,
         ]));
+        // Tables share the widths of an input's terms, so their supports mostly stay sorted.
+        let widths = (rng.range(0.05, 0.8), rng.range(0.05, 0.8));
+        let shape = rng.below(5);
         for t in 0..n_terms {
             let peak = -1.0 + 2.0 * t as f64 / (n_terms - 1) as f64 + rng.range(-0.1, 0.1);
-            input = input.with_term(format!("t{t}"), random_term(&mut rng, kind, peak));
+            let term = if pure_table {
+                random_term_of(&mut rng, kind, peak, widths, shape)
+            } else {
+                random_term(&mut rng, kind, peak)
+            };
+            input = input.with_term(format!("t{t}"), term);
         }
         inputs.push((system.add_input(input).ok()?, n_terms));
     }
-    let n_outputs = 1 + rng.below(2);
+    let n_outputs = if pure_table && rng.chance(0.7) {
+        1
+    } else {
+        1 + rng.below(2)
+    };
     let mut outputs = Vec::new();
     for o in 0..n_outputs {
         let n_terms = 2 + rng.below(4);
@@ -230,7 +266,7 @@ fn random_system(seed: u64) -> Option<System> {
     let mut block = RuleBlock {
         and: rng.pick(&TNorm::ALL),
         or: rng.pick(&SNorm::ALL),
-        activation: if rng.chance(0.8) {
+        activation: if pure_table || rng.chance(0.8) {
             Activation::General
         } else {
             rng.pick(&[
@@ -253,6 +289,36 @@ fn random_system(seed: u64) -> Option<System> {
             .map(|&(output, n)| Consequent::new(output, TermId(rng.below(n))))
             .collect::<Vec<_>>()
     };
+    if pure_table {
+        // Nesting: the order in which the inputs' terms vary, slowest first.
+        let mut nest: Vec<usize> = (0..inputs.len()).collect();
+        let mut load = nest.clone();
+        for order in [&mut nest, &mut load] {
+            for k in (1..order.len()).rev() {
+                order.swap(k, rng.below(k + 1));
+            }
+        }
+        let cells: usize = inputs.iter().map(|&(_, n)| n).product();
+        for cell in 0..cells {
+            let mut terms = vec![0; inputs.len()];
+            let mut rest = cell;
+            for &i in nest.iter().rev() {
+                terms[i] = rest % inputs[i].1;
+                rest /= inputs[i].1;
+            }
+            let pairs: Vec<(InputId, TermId)> = load
+                .iter()
+                .map(|&i| (inputs[i].0, TermId(terms[i])))
+                .collect();
+            let mut rule = Rule::new(Antecedent::all_of(&pairs).expect("pairs"), then(&mut rng));
+            if rng.chance(0.2) {
+                rule = rule.with_weight(rng.unit());
+            }
+            block.rules.push(rule);
+        }
+        system.add_block(block).ok()?;
+        return Some(system);
+    }
     if inputs.len() >= 2 && rng.chance(0.4) {
         // A full table over the first two inputs (the sparse grid's case).
         for row in 0..inputs[0].1 {
@@ -367,6 +433,8 @@ proptest! {
         assert_same(&scalar(&dense, &columns, n), &scalar(&sparse, &columns, n), &columns, "sparse")?;
         // Memberships and firing strengths left in the scratch agree too.
         let (mut s_dense, mut s_sparse) = (Scratch::new(&dense), Scratch::new(&sparse));
+        s_dense.set_recording(true);
+        s_sparse.set_recording(true);
         let mut out = vec![0.0; sparse.n_outputs()];
         for k in 0..n {
             let point: Vec<f64> = columns.iter().map(|c| c[k]).collect();
@@ -378,6 +446,34 @@ proptest! {
             for rule in 0..sparse.n_rules() {
                 let (a, b) = (s_dense.firing(rule), s_sparse.firing(rule));
                 prop_assert!(same(a.lower, b.lower) && same(a.upper, b.upper), "rule {rule} at {point:?}: {a:?} vs {b:?}");
+            }
+        }
+    }
+
+    /// Rule tables: the table kernels (recording off) against the recording sparse path and
+    /// the dense path, and the batch against the table kernels, bit for bit.
+    #[test]
+    fn table_kernels_equal_dense(seed in any::<u64>(), n in 1usize..40) {
+        let Some(system) = random_system_of(seed, true) else { return Ok(()) };
+        let Ok(plan) = system.compile() else { return Ok(()) };
+        let mut dense = plan.clone();
+        dense.set_sparse(false);
+        let columns = random_columns(seed, plan.n_inputs(), n);
+        let fast = scalar(&plan, &columns, n);
+        assert_same(&scalar(&dense, &columns, n), &fast, &columns, "table vs dense")?;
+        let mut scratch = BatchScratch::new(&plan);
+        assert_same(&fast, &batch(&plan, &columns, n, &mut scratch), &columns, "batch vs table")?;
+        let (mut s_fast, mut s_rec) = (Scratch::new(&plan), Scratch::new(&plan));
+        s_rec.set_recording(true);
+        let (mut a, mut b) = (vec![0.0; plan.n_outputs()], vec![0.0; plan.n_outputs()]);
+        for k in 0..n {
+            let point: Vec<f64> = columns.iter().map(|c| c[k]).collect();
+            plan.eval(&point, &mut s_fast, &mut a);
+            plan.eval(&point, &mut s_rec, &mut b);
+            for o in 0..a.len() {
+                prop_assert!(same(a[o], b[o]), "output {o} at {point:?}: {} vs recording {}", a[o], b[o]);
+                let (r, q) = (s_fast.reduced(o), s_rec.reduced(o));
+                prop_assert!(same(r.y_l, q.y_l) && same(r.y_r, q.y_r) && r.l == q.l && r.r == q.r, "reduced {o} at {point:?}: {r:?} vs {q:?}");
             }
         }
     }
@@ -401,12 +497,37 @@ proptest! {
 }
 
 #[test]
+fn generated_tables_are_recognised() {
+    let (mut tables, mut systems) = (0, 0);
+    for seed in 0..200 {
+        let Some(system) = random_system_of(seed, true) else {
+            continue;
+        };
+        let Ok(plan) = system.compile() else { continue };
+        systems += 1;
+        tables += usize::from(plan.is_rule_table());
+    }
+    // Tables whose term supports are not sorted at both ends (random widths) are not.
+    assert!(
+        systems > 150 && tables * 4 > systems,
+        "{tables} tables of {systems}"
+    );
+    for alpha in [None, Some(0.3)] {
+        let plan = common_systems::fpd(alpha, TypeReducer::KarnikMendel)
+            .compile()
+            .expect("valid");
+        assert!(plan.is_rule_table());
+    }
+}
+
+#[test]
 fn a_five_by_five_table_fires_at_most_four_rules() {
     let plan = common_systems::fpd(Some(0.3), TypeReducer::Exact)
         .compile()
         .expect("valid system");
     assert!(plan.is_sparse());
     let mut scratch = Scratch::new(&plan);
+    scratch.set_recording(true);
     let mut out = [0.0];
     let mut rng = Rng(7);
     for _ in 0..1000 {

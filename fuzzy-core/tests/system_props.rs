@@ -96,6 +96,7 @@ fn reducers() -> Vec<TypeReducer> {
 
 fn eval(plan: &Plan, x: [f64; 2]) -> (f64, Reduced, Scratch) {
     let mut scratch = Scratch::new(plan);
+    scratch.set_recording(true);
     let mut out = [0.0];
     plan.eval(&x, &mut scratch, &mut out);
     let reduced = scratch.reduced(0);

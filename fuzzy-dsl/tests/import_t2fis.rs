@@ -154,6 +154,7 @@ fn every_imported_example_evaluates_to_finite_outputs_where_a_rule_fires() {
         let Ok(system) = read(&file) else { continue };
         let plan = system.compile().unwrap_or_else(|e| panic!("{file}: {e}"));
         let mut scratch = Scratch::new(&plan);
+        scratch.set_recording(true);
         let mut out = vec![0.0; plan.n_outputs()];
         for p in points(&system, 50, 11) {
             plan.eval(&p, &mut scratch, &mut out);

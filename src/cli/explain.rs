@@ -143,6 +143,7 @@ pub fn explain(loaded: &Loaded, plan: &Plan, x: &[f64], digits: usize) -> String
     let system = &loaded.system;
     let it2 = system.kind() == SystemType::Interval2;
     let mut scratch = Scratch::new(plan);
+    scratch.set_recording(true);
     let mut y = vec![f64::NAN; plan.n_outputs()];
     let result = plan.try_eval(x, &mut scratch, &mut y);
     let num = |v: f64| readable(v, digits);

@@ -166,6 +166,7 @@ pub fn dead_regions(system: &System, plan: &Plan, points: usize) -> (Vec<Region>
         .collect();
     let total = points.pow(n as u32);
     let mut scratch = Scratch::new(plan);
+    scratch.set_recording(true);
     let mut x = vec![0.0; n];
     let mut y = vec![0.0; plan.n_outputs()];
     let mut dead = vec![false; total];

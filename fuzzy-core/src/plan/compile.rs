@@ -263,10 +263,11 @@ impl Compiler {
             &self.links,
             &outputs,
         );
-        Ok(Plan {
+        let mut plan = Plan {
             rule_slots,
             sparse,
             sparse_on: true,
+            table: None,
             kind: system.kind(),
             nan_input: system.nan_input,
             inputs,
@@ -285,7 +286,9 @@ impl Compiler {
             max_terms,
             max_exact_pieces,
             max_exact_vertices,
-        })
+        };
+        plan.table = super::table::Table::detect(&plan);
+        Ok(plan)
     }
 
     /// Emits the postfix program of `antecedent`; returns the stack depth it needs.

@@ -203,26 +203,62 @@ impl Plan {
                 (&scratch.sort_left[..n], &scratch.sort_right[..n])
             }
         };
+        // Unfired points change no centroid: leave them out, so that the reducers walk the
+        // fired ones only (a 5 x 5 table fires at most 4 of 25). The switch points are
+        // mapped back to indices of all the sorted points.
+        let compact = reducer.ignores_unfired();
         let [left_c, left_lo, left_hi, right_c, right_lo, right_hi] = &mut scratch.sorted;
+        let (kept_left, kept_right) = (&mut scratch.kept_left, &mut scratch.kept_right);
+        let mut m = 0;
         for (k, &p) in left.iter().enumerate() {
-            left_c[k] = scratch.c_lo[p as usize];
-            left_lo[k] = scratch.agg_lo[p as usize];
-            left_hi[k] = scratch.agg_hi[p as usize];
+            let hi = scratch.agg_hi[p as usize];
+            if compact && hi == 0.0 {
+                continue;
+            }
+            left_c[m] = scratch.c_lo[p as usize];
+            left_lo[m] = scratch.agg_lo[p as usize];
+            left_hi[m] = hi;
+            kept_left[m] = k as u32;
+            m += 1;
         }
+        let mut m = 0;
         for (k, &p) in right.iter().enumerate() {
-            right_c[k] = scratch.c_hi[p as usize];
-            right_lo[k] = scratch.agg_lo[p as usize];
-            right_hi[k] = scratch.agg_hi[p as usize];
+            let hi = scratch.agg_hi[p as usize];
+            if compact && hi == 0.0 {
+                continue;
+            }
+            right_c[m] = scratch.c_hi[p as usize];
+            right_lo[m] = scratch.agg_lo[p as usize];
+            right_hi[m] = hi;
+            kept_right[m] = k as u32;
+            m += 1;
         }
-        reducer.reduce(&SortedFirings {
-            left_c: &left_c[..n],
-            left_lo: &left_lo[..n],
-            left_hi: &left_hi[..n],
-            right_c: &right_c[..n],
-            right_lo: &right_lo[..n],
-            right_hi: &right_hi[..n],
-        })
+        let reduced = reducer.reduce(&SortedFirings {
+            left_c: &left_c[..m],
+            left_lo: &left_lo[..m],
+            left_hi: &left_hi[..m],
+            right_c: &right_c[..m],
+            right_lo: &right_lo[..m],
+            right_hi: &right_hi[..m],
+        });
+        full_switches(reduced, &kept_left[..m], &kept_right[..m])
     }
+}
+
+/// A reduction over kept points with its switch points as indices of all the points.
+#[inline]
+pub(super) fn full_switches(
+    mut reduced: Reduced,
+    kept_left: &[u32],
+    kept_right: &[u32],
+) -> Reduced {
+    if let Some(&l) = kept_left.get(reduced.l as usize) {
+        reduced.l = l;
+    }
+    if let Some(&r) = kept_right.get(reduced.r as usize) {
+        reduced.r = r;
+    }
+    reduced
 }
 
 /// `agg = S(agg, I(w, set))` pointwise. The usual max-min and max-product pairs are
@@ -323,7 +359,7 @@ fn point_reduced(y: f64) -> Reduced {
 }
 
 #[inline]
-fn nan_reduced() -> Reduced {
+pub(super) fn nan_reduced() -> Reduced {
     point_reduced(f64::NAN)
 }
 

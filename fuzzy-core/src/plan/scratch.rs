@@ -9,8 +9,9 @@ use alloc::vec::Vec;
 
 /// Working memory of [`Plan::eval`], reused across calls so that evaluation never allocates.
 ///
-/// After an evaluation it also holds what the evaluation computed: memberships, firing
-/// strengths and the type-reduced intervals (see the accessors), which `explain` uses.
+/// After an evaluation it also holds the type-reduced intervals ([`Scratch::reduced`]) and,
+/// when recording is on ([`Scratch::set_recording`]), the memberships and firing strengths
+/// the evaluation computed, which `explain` uses.
 #[derive(Clone, Debug)]
 pub struct Scratch {
     pub(crate) x: Vec<f64>,
@@ -30,6 +31,9 @@ pub struct Scratch {
     pub(crate) sorted: [Vec<f64>; 6],
     pub(crate) sort_left: Vec<u32>,
     pub(crate) sort_right: Vec<u32>,
+    /// Sorted index of each point kept for type reduction (unfired points are left out).
+    pub(crate) kept_left: Vec<u32>,
+    pub(crate) kept_right: Vec<u32>,
     pub(crate) previous: Vec<f64>,
     pub(crate) reduced: Vec<Reduced>,
     pub(crate) exact: ExactScratch,
@@ -43,6 +47,8 @@ pub struct Scratch {
     pub(crate) active_terms: Vec<u32>,
     /// Indexed by input: how many terms are active.
     pub(crate) active_count: Vec<u32>,
+    /// Whether evaluations keep every membership and strength (see `set_recording`).
+    pub(crate) recording: bool,
     /// Odometer over the active terms of a grid's inputs.
     pub(crate) odometer: Vec<u32>,
 }
@@ -79,6 +85,8 @@ impl Scratch {
             sorted: core::array::from_fn(|_| vec![0.0; points]),
             sort_left: vec![0; points],
             sort_right: vec![0; points],
+            kept_left: vec![0; points],
+            kept_right: vec![0; points],
             previous: vec![f64::NAN; plan.outputs.len()],
             reduced: vec![nan_reduced; plan.outputs.len()],
             exact: ExactScratch::new(
@@ -92,18 +100,35 @@ impl Scratch {
             active_terms: vec![0; n_slots],
             active_count: vec![0; plan.inputs.len()],
             odometer: vec![0; plan.inputs.len()],
+            recording: false,
         }
     }
 
+    /// Turns recording on or off (off by default). With it on, every evaluation keeps the
+    /// membership grade of every term and the firing strength of every rule for
+    /// [`Scratch::membership`] and [`Scratch::firing`]; with it off, the fast kernels of
+    /// rule tables compute them in registers and keep nothing. The outputs are the same
+    /// bit for bit either way.
+    pub fn set_recording(&mut self, on: bool) {
+        self.recording = on;
+    }
+
+    /// True when recording is on (see [`Scratch::set_recording`]).
+    #[must_use]
+    pub fn is_recording(&self) -> bool {
+        self.recording
+    }
+
     /// Membership grades of the last evaluation, by slot (input terms flattened in order);
-    /// see [`Plan::slot`].
+    /// see [`Plan::slot`]. Only meaningful after an evaluation with recording on.
     #[must_use]
     pub fn membership(&self, slot: usize) -> Interval {
         Interval::new(self.mu_lo[slot], self.mu_hi[slot])
     }
 
     /// Firing strength of a rule (all blocks' rules numbered in order) in the last
-    /// evaluation, after weight and activation.
+    /// evaluation, after weight and activation. Only meaningful after an evaluation with
+    /// recording on.
     #[must_use]
     pub fn firing(&self, rule: usize) -> Interval {
         Interval::new(self.w_lo[rule], self.w_hi[rule])

@@ -1,0 +1,87 @@
+//! Evaluates the paper's FPD on seeded points in a loop, one point at a time: a fixed
+//! workload for profilers (`perf record`, `valgrind --tool=callgrind`, whose instruction
+//! counts do not depend on machine load).
+//!
+//! `cargo run --release -p fuzzy-core --example eval_loop -- [t1|it2] [REDUCER] [N]`
+//! with REDUCER one of exact, km, ekm, eiasc, bmm (IT2 only).
+
+#[path = "../tests/common_systems.rs"]
+mod common_systems;
+
+use fuzzy_core::TypeReducer;
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let kind = args.first().map_or("t1", String::as_str);
+    let reducer = match args.get(1).map_or("bmm", String::as_str) {
+        "exact" => TypeReducer::Exact,
+        "km" => TypeReducer::KarnikMendel,
+        "ekm" => TypeReducer::Ekm,
+        "eiasc" => TypeReducer::Eiasc,
+        _ => TypeReducer::Bmm { m: 0.3, n: 0.7 },
+    };
+    let n: usize = args
+        .get(2)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1_000_000);
+    let alpha = (kind == "it2").then_some(0.3);
+    let plan = common_systems::fpd(alpha, reducer)
+        .compile()
+        .expect("the FPD compiles");
+    let mut scratch = fuzzy_core::Scratch::new(&plan);
+    // A small LCG: the same points on every run, no dependency.
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let points: Vec<[f64; 2]> = (0..n).map(|_| [next(), next()]).collect();
+    let mut out = [0.0];
+    let mut sum = 0.0;
+    let start = std::time::Instant::now();
+    for p in &points {
+        plan.eval(p, &mut scratch, &mut out);
+        sum += out[0];
+    }
+    let ns = start.elapsed().as_secs_f64() * 1e9 / n as f64;
+    println!("{kind} {reducer:?}: {ns:.1} ns per evaluation (checksum {sum})");
+    let start = std::time::Instant::now();
+    let mut sum = 0.0;
+    for p in &points {
+        sum += hand_t1(std::hint::black_box(p[0]), p[1]);
+    }
+    let ns = start.elapsed().as_secs_f64() * 1e9 / n as f64;
+    println!("hand-written dense T1 FPD: {ns:.1} ns per call (checksum {sum})");
+}
+
+/// A hand-written sparse 5 x 5 FPD (type 1): the floor for one call on this machine.
+#[inline(never)]
+pub fn hand_t1(e: f64, de: f64) -> f64 {
+    const T: [[f64; 5]; 5] = [
+        [-1.0, -1.0, -1.0, -0.5, 0.0],
+        [-1.0, -1.0, -0.5, 0.0, 0.5],
+        [-1.0, -0.5, 0.0, 0.5, 1.0],
+        [0.5, 0.0, 0.5, 1.0, 1.0],
+        [0.0, 0.5, 1.0, 1.0, 1.0],
+    ];
+    let grades = |x: f64| {
+        let mut mu = [0.0; 5];
+        for (k, m) in mu.iter_mut().enumerate() {
+            let b = -1.0 + 0.5 * k as f64;
+            *m = (1.0 - (x - b).abs() * 2.0).max(0.0);
+        }
+        mu
+    };
+    let (me, md) = (grades(e), grades(de));
+    let (mut sw, mut swz) = (0.0, 0.0);
+    for r in 0..5 {
+        for c in 0..5 {
+            let w = md[r] * me[c];
+            sw += w;
+            swz += w * T[r][c];
+        }
+    }
+    swz / sw
+}

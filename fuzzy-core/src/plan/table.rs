@@ -1,0 +1,894 @@
+//! Rule tables: plans whose rules are exactly the cells of one complete grid over the
+//! inputs (the paper's 5 x 5 FPD, most controllers), fired without the general sparse
+//! machinery.
+//!
+//! At a point each input's active terms are one run of term indices (their supports are
+//! sorted at both ends), so the fired rules are a box of the grid. The box is walked with
+//! the fastest-varying rule index innermost, which visits the rules in ascending order: the
+//! sums over rules then run in the dense path's order with no sort, and the strengths
+//! equal the dense path's bit for bit (each is the same `and` chain in the same order).
+
+use super::*;
+use crate::it2::Lower;
+use crate::mf::Shape;
+use crate::norm::TNorm;
+use crate::reduce::SortedFirings;
+
+/// Most inputs a table is built for (the odometer lives on the stack).
+const MAX_INPUTS: usize = 8;
+
+/// A rule table (see the module docs).
+#[derive(Clone, Debug)]
+pub(crate) struct Table {
+    /// Support start of each slot's term; ascending within an input.
+    support_lo: Vec<f64>,
+    /// Support end of each slot's term; ascending within an input.
+    support_hi: Vec<f64>,
+    /// The inputs in the order every rule's `and` chain loads them.
+    load: Vec<u32>,
+    /// Rule-index stride of each input of `load`: rule = `first_rule` + sum of term * stride.
+    stride: Vec<u32>,
+    /// Positions in `load`, from the slowest-varying rule index to the fastest.
+    nest: Vec<u32>,
+    first_rule: u32,
+    block: u32,
+    /// How to grade each slot's term.
+    grades: Vec<Grade>,
+    /// Indexed by output: the fast form of a type-1 weighted average, when it has one.
+    weighted: Vec<Option<WeightedTable>>,
+    /// Two inputs of at most [`MAX_TERMS`] terms each (by load position): fixed-size
+    /// arrays, no odometer.
+    pair: Option<[Axis; 2]>,
+    /// Rule weights, from `first_rule`.
+    weight: Vec<f64>,
+    /// The conclusions of the only output, when it is a fast weighted average of a pair
+    /// (from `first_rule`): its sums are accumulated while firing.
+    fused: Option<Vec<f64>>,
+    /// The centre-of-sets points of the only output, when it is an IT2 Sugeno output with
+    /// one constant conclusion per rule (for the pair kernel).
+    cos: Option<CosTable>,
+}
+
+/// Each cell's place among the sorted centre-of-sets points.
+#[derive(Clone, Debug)]
+struct CosTable {
+    /// Indexed by cell: rank in the ascending order of left consequent ends, and that end.
+    left_rank: Vec<u32>,
+    left_c: Vec<f64>,
+    /// Indexed by cell: rank in the ascending order of right consequent ends, and that end.
+    right_rank: Vec<u32>,
+    right_c: Vec<f64>,
+}
+
+/// Most terms per input of a [`Table::pair`].
+const MAX_TERMS: usize = 8;
+
+/// One input of a two-input table, padded to [`MAX_TERMS`] terms.
+#[derive(Clone, Debug)]
+struct Axis {
+    input: usize,
+    /// First slot.
+    base: usize,
+    /// Support starts and ends, ascending; `+inf` past the last term, so that padding is
+    /// never counted.
+    lo: [f64; MAX_TERMS],
+    hi: [f64; MAX_TERMS],
+    grade: [Grade; MAX_TERMS],
+}
+
+/// A slot's grade, with the common shapes inlined (the arithmetic of `mf.rs`).
+#[derive(Clone, Copy, Debug)]
+enum Grade {
+    Triangle {
+        a: f64,
+        b: f64,
+        c: f64,
+        height: f64,
+        lower: LowerHeight,
+    },
+    Trapezoid {
+        a: f64,
+        b: f64,
+        c: f64,
+        d: f64,
+        height: f64,
+        lower: LowerHeight,
+    },
+    /// Any other term: [`Plan::grade`].
+    General,
+}
+
+/// The lower function of an inlined grade.
+#[derive(Clone, Copy, Debug)]
+enum LowerHeight {
+    /// Equal to the upper one (and every type-1 term).
+    Same,
+    /// The upper shape at another height: `min(height * unit, upper)`, as
+    /// [`IntervalMf::eval`] computes an explicit lower function.
+    Scaled(f64),
+}
+
+/// A type-1 Sugeno output with one constant conclusion per rule and no grouping.
+#[derive(Clone, Debug)]
+struct WeightedTable {
+    weighted_sum: bool,
+    /// Indexed by rule (from `first_rule`).
+    value: Vec<f64>,
+}
+
+impl Table {
+    /// The table of a compiled plan, or `None` unless its rules are one complete grid:
+    /// one block with `General` activation; every rule an `and` of one term of each input,
+    /// all in the same input order; every combination of terms exactly once, in
+    /// mixed-radix order; every input's term supports sorted at both ends in term order.
+    pub(super) fn detect(plan: &Plan) -> Option<Table> {
+        let n = plan.inputs.len();
+        if !(1..=MAX_INPUTS).contains(&n) || plan.blocks.len() != 1 || plan.rules.is_empty() {
+            return None;
+        }
+        let block = &plan.blocks[0];
+        if !matches!(block.activation, Activation::General) {
+            return None;
+        }
+        let mut support_lo = Vec::with_capacity(plan.input_terms.len());
+        let mut support_hi = Vec::with_capacity(plan.input_terms.len());
+        for input in &plan.inputs {
+            let terms = &plan.input_terms[input.slots.start as usize..input.slots.end as usize];
+            let (lo, hi): (Vec<f64>, Vec<f64>) = terms.iter().map(IntervalMf::support).unzip();
+            let sorted = |v: &[f64]| v.windows(2).all(|w| w[0] <= w[1]);
+            if !sorted(&lo) || !sorted(&hi) || lo.iter().chain(&hi).any(|v| v.is_nan()) {
+                return None;
+            }
+            support_lo.extend(lo);
+            support_hi.extend(hi);
+        }
+        let input_of = |slot: u32| plan.inputs.iter().position(|i| i.slots.contains(&slot));
+        // Each rule's (input, term) pairs in load order.
+        let mut load: Option<Vec<u32>> = None;
+        let mut terms_of_rule: Vec<Vec<u32>> = Vec::with_capacity(plan.rules.len());
+        for rule in &plan.rules {
+            let slots = &plan.rule_slots[rule.slots.start as usize..rule.slots.end as usize];
+            if !rule.chain || slots.len() != n {
+                return None;
+            }
+            let inputs: Vec<u32> = slots
+                .iter()
+                .map(|&s| input_of(s).map(|i| i as u32))
+                .collect::<Option<_>>()?;
+            match &load {
+                Some(order) if *order != inputs => return None,
+                Some(_) => {}
+                None => load = Some(inputs.clone()),
+            }
+            let terms = slots
+                .iter()
+                .zip(&inputs)
+                .map(|(&s, &i)| s - plan.inputs[i as usize].slots.start)
+                .collect();
+            terms_of_rule.push(terms);
+        }
+        let load = load?;
+        let mut seen = load.clone();
+        seen.sort_unstable();
+        seen.dedup();
+        if seen.len() != n {
+            return None;
+        }
+        let size = |pos: usize| plan.inputs[load[pos] as usize].slots.len() as u64;
+        let cells: u64 = (0..n).map(size).product();
+        if cells != plan.rules.len() as u64 {
+            return None;
+        }
+        // The nesting (slowest first) under which rule k is the k-th cell.
+        let nest = permutations(n).into_iter().find(|nest| {
+            let mut stride = vec![0u64; n];
+            let mut s = 1u64;
+            for &pos in nest.iter().rev() {
+                stride[pos as usize] = s;
+                s *= size(pos as usize);
+            }
+            terms_of_rule.iter().enumerate().all(|(k, terms)| {
+                let cell: u64 = terms.iter().zip(&stride).map(|(&t, &s)| t as u64 * s).sum();
+                cell == k as u64
+            })
+        })?;
+        let mut stride = vec![0u32; n];
+        let mut s = 1u32;
+        for &pos in nest.iter().rev() {
+            stride[pos as usize] = s;
+            s *= size(pos as usize) as u32;
+        }
+        let grades: Vec<Grade> = plan
+            .input_terms
+            .iter()
+            .map(|mf| grade_of(mf, plan.kind))
+            .collect();
+        let axis = |pos: usize| {
+            let input = load[pos] as usize;
+            let slots = plan.inputs[input].slots.clone();
+            let (base, len) = (slots.start as usize, slots.len());
+            if len > MAX_TERMS {
+                return None;
+            }
+            let mut axis = Axis {
+                input,
+                base,
+                lo: [f64::INFINITY; MAX_TERMS],
+                hi: [f64::INFINITY; MAX_TERMS],
+                grade: [Grade::General; MAX_TERMS],
+            };
+            axis.lo[..len].copy_from_slice(&support_lo[base..base + len]);
+            axis.hi[..len].copy_from_slice(&support_hi[base..base + len]);
+            axis.grade[..len].copy_from_slice(&grades[base..base + len]);
+            Some(axis)
+        };
+        let pair = if n == 2 {
+            axis(0).zip(axis(1)).map(|(a, b)| [a, b])
+        } else {
+            None
+        };
+        let weighted: Vec<Option<WeightedTable>> =
+            plan.outputs.iter().map(|o| weighted_of(plan, o)).collect();
+        let fused = match (&pair, weighted.as_slice()) {
+            (Some(_), [Some(only)]) => Some(only.value.clone()),
+            _ => None,
+        };
+        let cos = match (&pair, plan.outputs.as_slice()) {
+            (Some(_), [only]) => cos_of(plan, only),
+            _ => None,
+        };
+        Some(Table {
+            pair,
+            fused,
+            cos,
+            weight: plan.rules.iter().map(|r| r.weight).collect(),
+            support_lo,
+            support_hi,
+            load,
+            stride,
+            nest,
+            first_rule: block.rules.start,
+            block: 0,
+            grades: plan
+                .input_terms
+                .iter()
+                .map(|mf| grade_of(mf, plan.kind))
+                .collect(),
+            weighted,
+        })
+    }
+}
+
+/// The inlined form of a term's grade, where there is one.
+fn grade_of(mf: &IntervalMf, kind: SystemType) -> Grade {
+    let upper = mf.upper();
+    let height = upper.height();
+    let lower = match (kind, mf.lower()) {
+        (SystemType::Type1, _) | (_, Lower::Same) => LowerHeight::Same,
+        (_, Lower::Explicit(lower)) if lower.shape() == upper.shape() => {
+            LowerHeight::Scaled(lower.height())
+        }
+        _ => return Grade::General,
+    };
+    match *upper.shape() {
+        Shape::Triangle { a, b, c } => Grade::Triangle {
+            a,
+            b,
+            c,
+            height,
+            lower,
+        },
+        Shape::Trapezoid { a, b, c, d } => Grade::Trapezoid {
+            a,
+            b,
+            c,
+            d,
+            height,
+            lower,
+        },
+        _ => Grade::General,
+    }
+}
+
+/// The fast form of a type-1 weighted average over a table's rules.
+fn weighted_of(plan: &Plan, output: &OutputPlan) -> Option<WeightedTable> {
+    let OutputKind::Sugeno {
+        weighted_sum,
+        grouping: None,
+        consequents,
+        ..
+    } = &output.kind
+    else {
+        return None;
+    };
+    let links = &plan.links[output.links.start as usize..output.links.end as usize];
+    let one_per_rule = links.len() == plan.rules.len()
+        && links
+            .iter()
+            .enumerate()
+            .all(|(k, link)| link.rule as usize == k);
+    if plan.kind != SystemType::Type1 || !one_per_rule {
+        return None;
+    }
+    let value = links
+        .iter()
+        .map(|link| match consequents[link.term as usize] {
+            Consequent::Constant(c) => Some(c.lower),
+            Consequent::Linear(_) => None,
+        })
+        .collect::<Option<Vec<f64>>>()?;
+    Some(WeightedTable {
+        weighted_sum: *weighted_sum,
+        value,
+    })
+}
+
+/// `mf.rs`'s unit triangle at a non-NaN `x` with selects instead of branches (which side
+/// of the peak x falls on is a coin toss for a controller): the same division, so the
+/// same bits.
+#[inline(always)]
+fn triangle_select(a: f64, b: f64, c: f64, x: f64) -> f64 {
+    let rising = x < b;
+    let num = if rising { x - a } else { c - x };
+    let den = if rising { b - a } else { c - b };
+    let shoulder = if rising {
+        a == f64::NEG_INFINITY
+    } else {
+        c == f64::INFINITY
+    };
+    let v = num / den;
+    let v = if shoulder || x == b { 1.0 } else { v };
+    if x < a || x > c {
+        0.0
+    } else {
+        v
+    }
+}
+
+/// `mf.rs`'s unit trapezoid at a non-NaN `x`, with selects (see [`triangle_select`]).
+#[inline(always)]
+fn trapezoid_select(a: f64, b: f64, c: f64, d: f64, x: f64) -> f64 {
+    let rising = x < b;
+    let num = if rising { x - a } else { d - x };
+    let den = if rising { b - a } else { d - c };
+    let one = if rising {
+        a == f64::NEG_INFINITY
+    } else {
+        x <= c || d == f64::INFINITY
+    };
+    let v = num / den;
+    let v = if one { 1.0 } else { v };
+    if x < a || x > d {
+        0.0
+    } else {
+        v
+    }
+}
+
+/// The ranks of an IT2 Sugeno output's points, when each rule is one point.
+fn cos_of(plan: &Plan, output: &OutputPlan) -> Option<CosTable> {
+    let OutputKind::Sugeno {
+        grouping: None,
+        cos: Some(cos),
+        ..
+    } = &output.kind
+    else {
+        return None;
+    };
+    let n = plan.rules.len();
+    if plan.kind != SystemType::Interval2 || cos.left_rule.len() != n || cos.right_rule.len() != n {
+        return None;
+    }
+    let ranks = |rules: &[u32], c: &[f64]| {
+        let mut rank = vec![u32::MAX; n];
+        let mut value = vec![0.0; n];
+        for (k, (&rule, &c)) in rules.iter().zip(c).enumerate() {
+            let slot = rank.get_mut(rule as usize)?;
+            if *slot != u32::MAX {
+                return None;
+            }
+            *slot = k as u32;
+            value[rule as usize] = c;
+        }
+        Some((rank, value))
+    };
+    let (left_rank, left_c) = ranks(&cos.left_rule, &cos.left_c)?;
+    let (right_rank, right_c) = ranks(&cos.right_rule, &cos.right_c)?;
+    Some(CosTable {
+        left_rank,
+        left_c,
+        right_rank,
+        right_c,
+    })
+}
+
+/// Every ordering of `0..n`.
+fn permutations(n: usize) -> Vec<Vec<u32>> {
+    if n == 0 {
+        return vec![Vec::new()];
+    }
+    let mut all = Vec::new();
+    for rest in permutations(n - 1) {
+        for at in 0..=rest.len() {
+            let mut p = rest.clone();
+            p.insert(at, (n - 1) as u32);
+            all.push(p);
+        }
+    }
+    all
+}
+
+impl Plan {
+    /// Memberships and firing strengths of a rule table at the admitted inputs
+    /// `scratch.x`: what [`Plan::sparse_memberships`] and [`Plan::fire_sparse`] compute,
+    /// in the same order. Only the entries the last call made non-zero are reset.
+    pub(super) fn fire_table(&self, table: &Table, scratch: &mut Scratch) -> Option<(f64, f64)> {
+        let n = table.load.len();
+        if scratch.w_dirty {
+            // A dense evaluation wrote every grade and strength.
+            scratch.mu_lo.fill(0.0);
+            scratch.mu_hi.fill(0.0);
+            scratch.w_lo.fill(0.0);
+            scratch.w_hi.fill(0.0);
+            scratch.active_count.fill(0);
+            scratch.n_active = 0;
+            scratch.w_dirty = false;
+        }
+        for &rule_idx in &scratch.active_rules[..scratch.n_active] {
+            scratch.w_lo[rule_idx as usize] = 0.0;
+            scratch.w_hi[rule_idx as usize] = 0.0;
+        }
+        scratch.n_active = 0;
+        if let Some(pair) = &table.pair {
+            return match self.blocks[table.block as usize].and {
+                TNorm::Product => self.fire_pair(table, pair, scratch, |a, b| a * b),
+                TNorm::Minimum => self.fire_pair(table, pair, scratch, crate::norm::min_nan),
+                and => self.fire_pair(table, pair, scratch, |a, b| and.apply(a, b)),
+            };
+        }
+        // Active term run of each input, by load position.
+        let mut first = [0u32; MAX_INPUTS];
+        let mut count = [0u32; MAX_INPUTS];
+        let mut base = [0usize; MAX_INPUTS];
+        for pos in 0..n {
+            let input = table.load[pos] as usize;
+            let slots = &self.inputs[input].slots;
+            let (start, end) = (slots.start as usize, slots.end as usize);
+            base[pos] = start;
+            let stale = scratch.active_count[input] as usize;
+            for k in 0..stale {
+                let slot = start + scratch.active_terms[start + k] as usize;
+                scratch.mu_lo[slot] = 0.0;
+                scratch.mu_hi[slot] = 0.0;
+            }
+            let x = scratch.x[input];
+            // Both ends ascending: counting is the partition point, without branches.
+            let lo = table.support_hi[start..end]
+                .iter()
+                .filter(|&&hi| hi < x)
+                .count();
+            let hi = table.support_lo[start..end]
+                .iter()
+                .filter(|&&lo| lo <= x)
+                .count()
+                .max(lo);
+            for (k, slot) in (start + lo..start + hi).enumerate() {
+                let grade = self.table_grade(table.grades[slot], slot, x);
+                scratch.mu_lo[slot] = grade.lower;
+                scratch.mu_hi[slot] = grade.upper;
+                scratch.active_terms[start + k] = (lo + k) as u32;
+            }
+            first[pos] = lo as u32;
+            count[pos] = (hi - lo) as u32;
+            scratch.active_count[input] = (hi - lo) as u32;
+        }
+        if count[..n].contains(&0) {
+            return None;
+        }
+        let and = self.blocks[table.block as usize].and;
+        let mut n_active = 0;
+        let mut fire = |rule_idx: u32, lo: f64, hi: f64, scratch: &mut Scratch| {
+            let weight = self.rules[rule_idx as usize].weight;
+            scratch.w_lo[rule_idx as usize] = weight * ordered_lower(Interval::new(lo, hi));
+            scratch.w_hi[rule_idx as usize] = weight * hi;
+            scratch.active_rules[n_active] = rule_idx;
+            n_active += 1;
+        };
+        if n == 2 {
+            // The common case (a PD controller) without the odometer.
+            let (outer, inner) = (table.nest[0] as usize, table.nest[1] as usize);
+            for i in first[outer]..first[outer] + count[outer] {
+                for j in first[inner]..first[inner] + count[inner] {
+                    let rule_idx =
+                        table.first_rule + i * table.stride[outer] + j * table.stride[inner];
+                    let (t0, t1) = if outer == 0 { (i, j) } else { (j, i) };
+                    let (s0, s1) = (base[0] + t0 as usize, base[1] + t1 as usize);
+                    let lo = and.apply(scratch.mu_lo[s0], scratch.mu_lo[s1]);
+                    let hi = and.apply(scratch.mu_hi[s0], scratch.mu_hi[s1]);
+                    fire(rule_idx, lo, hi, scratch);
+                }
+            }
+            scratch.n_active = n_active;
+            return None;
+        }
+        // Odometer over the box in `nest` order, the last position fastest.
+        let mut digit = [0u32; MAX_INPUTS];
+        loop {
+            let mut rule_idx = table.first_rule;
+            for pos in 0..n {
+                rule_idx += (first[pos] + digit[pos]) * table.stride[pos];
+            }
+            // The `and` chain in load order, as `rule_grade`.
+            let slot = |pos: usize| base[pos] + (first[pos] + digit[pos]) as usize;
+            let (mut lo, mut hi) = (scratch.mu_lo[slot(0)], scratch.mu_hi[slot(0)]);
+            for pos in 1..n {
+                lo = and.apply(lo, scratch.mu_lo[slot(pos)]);
+                hi = and.apply(hi, scratch.mu_hi[slot(pos)]);
+            }
+            fire(rule_idx, lo, hi, scratch);
+            let mut level = n;
+            loop {
+                if level == 0 {
+                    scratch.n_active = n_active;
+                    return None;
+                }
+                level -= 1;
+                let pos = table.nest[level] as usize;
+                digit[pos] += 1;
+                if digit[pos] < count[pos] {
+                    break;
+                }
+                digit[pos] = 0;
+            }
+        }
+    }
+
+    /// [`Plan::grade`] of a slot at a non-NaN `x`, inlined for the common shapes.
+    #[inline(always)]
+    fn table_grade(&self, grade: Grade, slot: usize, x: f64) -> Interval {
+        let (unit, height, lower) = match grade {
+            Grade::Triangle {
+                a,
+                b,
+                c,
+                height,
+                lower,
+            } => (triangle_select(a, b, c, x), height, lower),
+            Grade::Trapezoid {
+                a,
+                b,
+                c,
+                d,
+                height,
+                lower,
+            } => (trapezoid_select(a, b, c, d, x), height, lower),
+            Grade::General => return self.grade(slot, x),
+        };
+        let upper = height * unit;
+        match lower {
+            LowerHeight::Same => Interval::new(upper, upper),
+            LowerHeight::Scaled(h) => Interval::new((h * unit).min(upper), upper),
+        }
+    }
+
+    /// A type-1 weighted average over the rules `fire_table` fired, in rule order, as
+    /// `weighted` in infer.rs.
+    pub(super) fn infer_table(
+        &self,
+        output_idx: usize,
+        output: &OutputPlan,
+        table: &Table,
+        tables: &Sparse,
+        fused: Option<(f64, f64)>,
+        scratch: &mut Scratch,
+    ) -> Reduced {
+        if let (0, Some((sum_w, sum_wz)), Some(fast)) = (output_idx, fused, &table.weighted[0]) {
+            return super::infer::finish_weighted(sum_w, sum_wz, fast.weighted_sum);
+        }
+        let Some(fast) = &table.weighted[output_idx] else {
+            return self.infer_sparse(output_idx, output, tables, scratch);
+        };
+        let mut sum_w = 0.0;
+        let mut sum_wz = 0.0;
+        for &rule_idx in &scratch.active_rules[..scratch.n_active] {
+            let g = scratch.w_hi[rule_idx as usize];
+            if g > 0.0 {
+                sum_w += g;
+                sum_wz += g * fast.value[(rule_idx - table.first_rule) as usize];
+            }
+        }
+        super::infer::finish_weighted(sum_w, sum_wz, fast.weighted_sum)
+    }
+
+    /// [`Plan::fire_table`] for a two-input table, `and` given as a function so that the
+    /// common norms are inlined. Grades are computed into fixed-size arrays (no bounds
+    /// checks), then published to the scratch. With a fast weighted first output, its
+    /// sums are accumulated here, in the rule order `infer_table` would use.
+    #[inline(always)]
+    fn fire_pair(
+        &self,
+        table: &Table,
+        pair: &[Axis; 2],
+        scratch: &mut Scratch,
+        and: impl Fn(f64, f64) -> f64,
+    ) -> Option<(f64, f64)> {
+        let mut first = [0usize; 2];
+        let mut last = [0usize; 2];
+        let mut mu_lo = [[0.0f64; MAX_TERMS]; 2];
+        let mut mu_hi = [[0.0f64; MAX_TERMS]; 2];
+        for (pos, axis) in pair.iter().enumerate() {
+            let base = axis.base;
+            let stale = (scratch.active_count[axis.input] as usize).min(MAX_TERMS);
+            for &term in &scratch.active_terms[base..base + stale] {
+                scratch.mu_lo[base + term as usize] = 0.0;
+                scratch.mu_hi[base + term as usize] = 0.0;
+            }
+            let x = scratch.x[axis.input];
+            // Both ends ascending: the counts are the partition points.
+            let lo = axis.hi.iter().map(|&hi| usize::from(hi < x)).sum::<usize>();
+            let hi = axis
+                .lo
+                .iter()
+                .map(|&lo| usize::from(lo <= x))
+                .sum::<usize>();
+            let lo = lo.min(MAX_TERMS);
+            let hi = hi.clamp(lo, MAX_TERMS);
+            for term in lo..hi {
+                let grade = self.table_grade(axis.grade[term], base + term, x);
+                mu_lo[pos][term] = grade.lower;
+                mu_hi[pos][term] = grade.upper;
+            }
+            let n = hi - lo;
+            scratch.mu_lo[base + lo..base + hi].copy_from_slice(&mu_lo[pos][lo..hi]);
+            scratch.mu_hi[base + lo..base + hi].copy_from_slice(&mu_hi[pos][lo..hi]);
+            for (k, term) in scratch.active_terms[base..base + n].iter_mut().enumerate() {
+                *term = (lo + k) as u32;
+            }
+            scratch.active_count[axis.input] = n as u32;
+            first[pos] = lo;
+            last[pos] = hi;
+        }
+        let (outer, inner) = (table.nest[0] as usize, table.nest[1] as usize);
+        let (s_outer, s_inner) = (table.stride[outer] as usize, table.stride[inner] as usize);
+        let fused = table.fused.as_deref();
+        let (mut sum_w, mut sum_wz) = (0.0, 0.0);
+        let mut n_active = 0;
+        for i in first[outer]..last[outer] {
+            for j in first[inner]..last[inner] {
+                let cell = i * s_outer + j * s_inner;
+                let rule_idx = table.first_rule as usize + cell;
+                let (t0, t1) = if outer == 0 { (i, j) } else { (j, i) };
+                // The `and` chain in load order, as `rule_grade`.
+                let lo = and(mu_lo[0][t0], mu_lo[1][t1]);
+                let hi = and(mu_hi[0][t0], mu_hi[1][t1]);
+                let weight = table.weight[cell];
+                let g = weight * hi;
+                scratch.w_lo[rule_idx] = weight * ordered_lower(Interval::new(lo, hi));
+                scratch.w_hi[rule_idx] = g;
+                scratch.active_rules[n_active] = rule_idx as u32;
+                n_active += 1;
+                if let Some(value) = fused {
+                    if g > 0.0 {
+                        sum_w += g;
+                        sum_wz += g * value[cell];
+                    }
+                }
+            }
+        }
+        scratch.n_active = n_active;
+        fused.map(|_| (sum_w, sum_wz))
+    }
+
+    /// The only output of a two-input table, computed in registers without recording, or
+    /// `None` when the pair kernel does not cover the plan (see [`Scratch::set_recording`]).
+    #[inline]
+    pub(super) fn eval_pair(&self, table: &Table, scratch: &mut Scratch) -> Option<Reduced> {
+        let pair = table.pair.as_ref()?;
+        let and = self.blocks[table.block as usize].and;
+        if let Some(value) = &table.fused {
+            let (sum_w, sum_wz) = match and {
+                TNorm::Product => pair_sums(table, pair, value, self, scratch, |a, b| a * b),
+                TNorm::Minimum => {
+                    pair_sums(table, pair, value, self, scratch, crate::norm::min_nan)
+                }
+                and => pair_sums(table, pair, value, self, scratch, |a, b| and.apply(a, b)),
+            };
+            let weighted_sum = table.weighted[0].as_ref().is_some_and(|w| w.weighted_sum);
+            return Some(super::infer::finish_weighted(sum_w, sum_wz, weighted_sum));
+        }
+        let cos = table.cos.as_ref()?;
+        let OutputKind::Sugeno { reducer, .. } = &self.outputs[0].kind else {
+            return None;
+        };
+        if !reducer.ignores_unfired() {
+            return None;
+        }
+        let reduced = match and {
+            TNorm::Product => pair_cos(table, pair, cos, *reducer, self, scratch, |a, b| a * b),
+            TNorm::Minimum => pair_cos(
+                table,
+                pair,
+                cos,
+                *reducer,
+                self,
+                scratch,
+                crate::norm::min_nan,
+            ),
+            and => pair_cos(table, pair, cos, *reducer, self, scratch, |a, b| {
+                and.apply(a, b)
+            }),
+        };
+        Some(reduced)
+    }
+}
+
+/// The grades of a pair's active terms, in fixed-size arrays indexed by load position and
+/// term, and each input's active run `first..last`.
+struct PairGrades {
+    lo: [[f64; MAX_TERMS]; 2],
+    hi: [[f64; MAX_TERMS]; 2],
+    first: [usize; 2],
+    last: [usize; 2],
+}
+
+/// The [`PairGrades`] of a pair at the admitted inputs `x`.
+#[inline(always)]
+fn pair_grades(plan: &Plan, pair: &[Axis; 2], x: &[f64]) -> PairGrades {
+    let mut g = PairGrades {
+        lo: [[0.0; MAX_TERMS]; 2],
+        hi: [[0.0; MAX_TERMS]; 2],
+        first: [0; 2],
+        last: [0; 2],
+    };
+    for (pos, axis) in pair.iter().enumerate() {
+        let x = x[axis.input];
+        // Both ends ascending: the counts are the partition points.
+        let lo = axis.hi.iter().map(|&hi| usize::from(hi < x)).sum::<usize>();
+        let hi = axis
+            .lo
+            .iter()
+            .map(|&lo| usize::from(lo <= x))
+            .sum::<usize>();
+        let lo = lo.min(MAX_TERMS);
+        let hi = hi.clamp(lo, MAX_TERMS);
+        for term in lo..hi {
+            let grade = plan.table_grade(axis.grade[term], axis.base + term, x);
+            g.lo[pos][term] = grade.lower;
+            g.hi[pos][term] = grade.upper;
+        }
+        g.first[pos] = lo;
+        g.last[pos] = hi;
+    }
+    g
+}
+
+/// The sums of a type-1 weighted average over a pair's fired cells, in rule order, as
+/// `weighted` in infer.rs.
+#[inline(always)]
+fn pair_sums(
+    table: &Table,
+    pair: &[Axis; 2],
+    value: &[f64],
+    plan: &Plan,
+    scratch: &Scratch,
+    and: impl Fn(f64, f64) -> f64,
+) -> (f64, f64) {
+    let PairGrades {
+        hi: mu,
+        first,
+        last,
+        ..
+    } = pair_grades(plan, pair, &scratch.x);
+    let (outer, inner) = (table.nest[0] as usize, table.nest[1] as usize);
+    let (s_outer, s_inner) = (table.stride[outer] as usize, table.stride[inner] as usize);
+    let (mut sum_w, mut sum_wz) = (0.0, 0.0);
+    for i in first[outer]..last[outer] {
+        for j in first[inner]..last[inner] {
+            let cell = i * s_outer + j * s_inner;
+            let (t0, t1) = if outer == 0 { (i, j) } else { (j, i) };
+            // The `and` chain in load order, as `rule_grade`; then the weight.
+            let g = table.weight[cell] * and(mu[0][t0], mu[1][t1]);
+            if g > 0.0 {
+                sum_w += g;
+                sum_wz += g * value[cell];
+            }
+        }
+    }
+    (sum_w, sum_wz)
+}
+
+/// Centre-of-sets type reduction over a pair's fired cells: the points `center_of_sets`
+/// in infer.rs keeps (upper strength not 0), in the same sorted orders.
+#[inline(always)]
+fn pair_cos(
+    table: &Table,
+    pair: &[Axis; 2],
+    cos: &CosTable,
+    reducer: TypeReducer,
+    plan: &Plan,
+    scratch: &mut Scratch,
+    and: impl Fn(f64, f64) -> f64,
+) -> Reduced {
+    const MAX_CELLS: usize = MAX_TERMS * MAX_TERMS;
+    let PairGrades {
+        lo: mu_lo,
+        hi: mu_hi,
+        first,
+        last,
+    } = pair_grades(plan, pair, &scratch.x);
+    let (outer, inner) = (table.nest[0] as usize, table.nest[1] as usize);
+    let (s_outer, s_inner) = (table.stride[outer] as usize, table.stride[inner] as usize);
+    let mut cells = [0u32; MAX_CELLS];
+    let mut w_lo = [0.0f64; MAX_CELLS];
+    let mut w_hi = [0.0f64; MAX_CELLS];
+    let mut n = 0;
+    let mut fired = false;
+    for i in first[outer]..last[outer] {
+        for j in first[inner]..last[inner] {
+            let cell = i * s_outer + j * s_inner;
+            let (t0, t1) = if outer == 0 { (i, j) } else { (j, i) };
+            let lo = and(mu_lo[0][t0], mu_lo[1][t1]);
+            let hi = and(mu_hi[0][t0], mu_hi[1][t1]);
+            let weight = table.weight[cell];
+            let hi_w = weight * hi;
+            if hi_w != 0.0 && n < MAX_CELLS {
+                cells[n] = cell as u32;
+                w_lo[n] = weight * ordered_lower(Interval::new(lo, hi));
+                w_hi[n] = hi_w;
+                fired |= hi_w > 0.0;
+                n += 1;
+            }
+        }
+    }
+    if !fired {
+        return super::infer::nan_reduced();
+    }
+    // Kept points in each sorted order: insertion sort of the few fired cells by rank.
+    let mut order = [0u8; MAX_CELLS];
+    let [left_c, left_lo, left_hi, right_c, right_lo, right_hi] = &mut scratch.sorted;
+    let (kept_left, kept_right) = (&mut scratch.kept_left, &mut scratch.kept_right);
+    for (side, (rank, c)) in [
+        (&cos.left_rank, &cos.left_c),
+        (&cos.right_rank, &cos.right_c),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let key = |k: u8| rank[cells[k as usize] as usize];
+        for k in 0..n {
+            let current = k as u8;
+            let mut at = k;
+            while at > 0 && key(order[at - 1]) > key(current) {
+                order[at] = order[at - 1];
+                at -= 1;
+            }
+            order[at] = current;
+        }
+        let (out_c, out_lo, out_hi, kept) = if side == 0 {
+            (&mut *left_c, &mut *left_lo, &mut *left_hi, &mut *kept_left)
+        } else {
+            (
+                &mut *right_c,
+                &mut *right_lo,
+                &mut *right_hi,
+                &mut *kept_right,
+            )
+        };
+        for (m, &k) in order[..n].iter().enumerate() {
+            let cell = cells[k as usize] as usize;
+            out_c[m] = c[cell];
+            out_lo[m] = w_lo[k as usize];
+            out_hi[m] = w_hi[k as usize];
+            kept[m] = rank[cell];
+        }
+    }
+    let reduced = reducer.reduce(&SortedFirings {
+        left_c: &left_c[..n],
+        left_lo: &left_lo[..n],
+        left_hi: &left_hi[..n],
+        right_c: &right_c[..n],
+        right_lo: &right_lo[..n],
+        right_hi: &right_hi[..n],
+    });
+    super::infer::full_switches(reduced, &kept_left[..n], &kept_right[..n])
+}
