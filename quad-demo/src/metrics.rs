@@ -4,7 +4,7 @@
 use nalgebra::Vector3;
 
 use crate::model::{idx, StateVector};
-use crate::sim::Flight;
+use crate::sim::{Flight, Recorder, Sample};
 
 /// Start of the "after transient" RMSE window (s).
 pub const TRANSIENT_END: f64 = 5.0;
@@ -42,6 +42,23 @@ pub struct Metrics {
     /// Set if the flight diverged; the RMSEs then cover only the samples before it and
     /// should not be compared with those of complete flights.
     pub diverged: Option<Divergence>,
+}
+
+/// Running sums of the squared position errors, over the whole run and over
+/// `t >= TRANSIENT_END`: the RMSEs of [`metrics`] without storing the flight.
+///
+/// The sums are taken in sample order with the same operations as [`position_rmse`], so
+/// the results are bit-identical to it (tested).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RmseAccumulator {
+    /// Sum of squared errors per axis, all samples.
+    sum: Vector3<f64>,
+    /// Samples added to `sum`.
+    n_samples: usize,
+    /// Sum of squared errors per axis, samples with `t >= TRANSIENT_END`.
+    sum_after: Vector3<f64>,
+    /// Samples added to `sum_after`.
+    n_samples_after: usize,
 }
 
 /// Check one state: NaN/infinite components, or `|position| > bound`.
@@ -103,6 +120,57 @@ fn position_errors(flight: &Flight) -> impl Iterator<Item = (Vector3<f64>, f64)>
                 *t,
             )
         })
+}
+
+impl Default for RmseAccumulator {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl RmseAccumulator {
+    /// No samples yet.
+    #[must_use]
+    pub fn new() -> Self {
+        Self {
+            sum: Vector3::zeros(),
+            n_samples: 0,
+            sum_after: Vector3::zeros(),
+            n_samples_after: 0,
+        }
+    }
+
+    /// Add the error of one sample taken at `t`.
+    #[inline]
+    pub fn add(&mut self, error: &Vector3<f64>, t: f64) {
+        let squared = error.component_mul(error);
+        self.sum += squared;
+        self.n_samples += 1;
+        if t >= TRANSIENT_END {
+            self.sum_after += squared;
+            self.n_samples_after += 1;
+        }
+    }
+
+    /// RMSE per axis over all samples (m); NaN if there are none.
+    #[must_use]
+    pub fn rmse(&self) -> Vector3<f64> {
+        (self.sum / self.n_samples as f64).map(f64::sqrt)
+    }
+
+    /// RMSE per axis over the samples with `t >= TRANSIENT_END` (m); NaN if none.
+    #[must_use]
+    pub fn rmse_after_transient(&self) -> Vector3<f64> {
+        (self.sum_after / self.n_samples_after as f64).map(f64::sqrt)
+    }
+}
+
+impl Recorder for RmseAccumulator {
+    #[inline]
+    fn record(&mut self, sample: &Sample<'_>) {
+        let error = sample.reference.position - sample.state.fixed_rows::<3>(idx::X).into_owned();
+        self.add(&error, sample.t);
+    }
 }
 
 impl Metrics {

@@ -268,8 +268,54 @@ pub fn rotation(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
 /// `q = c(phi) theta' + s(phi) c(theta) psi'`, `r = -s(phi) theta' + c(phi) c(theta) psi'`.
 #[must_use]
 pub fn body_rates(phi: f64, theta: f64, euler_rates: &Vector3<f64>) -> Vector3<f64> {
-    let (sf, cf) = phi.sin_cos();
-    let (st, ct) = theta.sin_cos();
+    body_rates_of(&Angles::new(phi, theta, 0.0), euler_rates)
+}
+
+/// Sines and cosines of the Euler angles, computed once per derivative evaluation and
+/// shared by eq 1 and eq 2 (each `sin_cos` is a libm call; the state derivative is
+/// evaluated four times per RK4 step).
+#[derive(Debug, Clone, Copy)]
+struct Angles {
+    sf: f64,
+    cf: f64,
+    st: f64,
+    ct: f64,
+    sp: f64,
+    cp: f64,
+}
+
+impl Angles {
+    #[inline]
+    fn new(phi: f64, theta: f64, psi: f64) -> Self {
+        let (sf, cf) = phi.sin_cos();
+        let (st, ct) = theta.sin_cos();
+        let (sp, cp) = psi.sin_cos();
+        Self {
+            sf,
+            cf,
+            st,
+            ct,
+            sp,
+            cp,
+        }
+    }
+}
+
+/// The third column of [`rotation`] (the body z axis in the earth frame), with the same
+/// expressions, so the result is bit-identical to `rotation(..).column(2)`.
+#[inline]
+fn thrust_axis(a: &Angles) -> Vector3<f64> {
+    Vector3::new(
+        a.cf * a.st * a.cp + a.sf * a.sp,
+        a.cf * a.st * a.sp - a.sf * a.cp,
+        a.cf * a.ct,
+    )
+}
+
+/// [`body_rates`] from precomputed sines and cosines (psi unused).
+#[inline]
+fn body_rates_of(a: &Angles, euler_rates: &Vector3<f64>) -> Vector3<f64> {
+    let (sf, cf, st, ct) = (a.sf, a.cf, a.st, a.ct);
     let (dphi, dtheta, dpsi) = (euler_rates[0], euler_rates[1], euler_rates[2]);
     Vector3::new(
         dphi - st * dpsi,
@@ -306,7 +352,8 @@ impl Quadrotor {
         // whose x and y entries are eq 5's u_x and u_y. Friction is linear in velocity,
         // `-k ẋ / m`; eq 3 writes the z friction inside the bracket as `-(k_z/u1) ż`,
         // which multiplied out is the same `-k_z ż / m` and does not need `u1 != 0`.
-        let thrust_axis = rotation(phi, theta, psi).column(2).into_owned();
+        let angles = Angles::new(phi, theta, psi);
+        let thrust_axis = thrust_axis(&angles);
         let acceleration = thrust_axis * (u[0] / p.mass)
             - Vector3::new(p.kx * velocity[0], p.ky * velocity[1], p.kz * velocity[2]) / p.mass
             - Vector3::new(0.0, 0.0, p.g)
@@ -314,7 +361,7 @@ impl Quadrotor {
 
         // Eq 4, with body rates from eq 2 in the coupling terms. Omega_r = v1 - v2 + v3 - v4
         // (text under eq 5).
-        let rates = body_rates(phi, theta, &euler_rates);
+        let rates = body_rates_of(&angles, &euler_rates);
         let (bp, bq, br) = (rates[0], rates[1], rates[2]);
         let omega_r = rotor_speeds[0] - rotor_speeds[1] + rotor_speeds[2] - rotor_speeds[3];
         // The drag brackets of eq 4 expand p^2, q^2 and r^2 from eq 2: the pitch and yaw
@@ -406,6 +453,14 @@ mod tests {
         let omega = Vector3::new(skew[(2, 1)], skew[(0, 2)], skew[(1, 0)]);
         let got = body_rates(angles[0], angles[1], &rates);
         assert!((omega - got).abs().max() < 1e-5, "{omega} vs {got}");
+    }
+
+    #[test]
+    fn shared_sines_give_the_same_axis_bit_for_bit() {
+        for (phi, theta, psi) in [(0.3, -0.4, 1.1), (-1.2, 0.7, -2.9), (1e-9, 0.0, 3.0)] {
+            let axis = thrust_axis(&Angles::new(phi, theta, psi));
+            assert_eq!(axis, rotation(phi, theta, psi).column(2).into_owned());
+        }
     }
 
     #[test]

@@ -14,7 +14,7 @@ use serde::Deserialize;
 
 use crate::controller::{Cascade, Command};
 use crate::metrics::{check_state, Divergence};
-use crate::model::{idx, Inputs, Params, Quadrotor, RotorSpeeds, StateVector};
+use crate::model::{idx, Applied, Inputs, Params, Quadrotor, RotorSpeeds, StateVector};
 use crate::trajectory::Reference;
 
 /// Gaussian measurement noise on the positions and angles the controller sees.
@@ -116,6 +116,29 @@ impl Wind {
     }
 }
 
+/// One control period as a flight sees it, handed to a [`Recorder`].
+#[derive(Debug, Clone, Copy)]
+pub struct Sample<'a> {
+    /// Sample time `t_k` (s).
+    pub t: f64,
+    /// True plant state at `t_k`.
+    pub state: &'a StateVector,
+    /// Reference at `t_k`.
+    pub reference: &'a Reference,
+    /// The command computed from the measured state and the reference.
+    pub command: &'a Command,
+    /// What the rotors realised of it over `[t_k, t_k + dt]`.
+    pub applied: &'a Applied,
+}
+
+/// What a flight keeps of its samples: everything ([`Flight`], for figures and time
+/// series) or only running sums ([`crate::metrics::RmseAccumulator`], for studies that
+/// fly thousands of times and need the RMSE alone, without storing 4001 samples).
+pub trait Recorder {
+    /// Called once per control period, in time order, before the plant steps.
+    fn record(&mut self, sample: &Sample<'_>);
+}
+
 /// Fly `cascade` on a plant with parameters `plant` along `reference(t)`.
 ///
 /// Never panics on a diverging flight: non-finite states or positions beyond
@@ -126,17 +149,30 @@ pub fn fly(
     reference: impl Fn(f64) -> Reference,
     config: &SimConfig,
 ) -> Flight {
+    let mut flight = Flight::with_capacity(n_steps(config) + 1);
+    flight.diverged = fly_into(plant, cascade, reference, config, &mut flight);
+    flight
+}
+
+/// The flight of [`fly`], handing each sample to `recorder` instead of storing it.
+/// Returns the divergence, if the flight was stopped early; `recorder` then holds the
+/// samples before it.
+pub fn fly_into(
+    plant: &Params,
+    cascade: &mut Cascade,
+    reference: impl Fn(f64) -> Reference,
+    config: &SimConfig,
+    recorder: &mut impl Recorder,
+) -> Option<Divergence> {
     let quadrotor = Quadrotor::new(plant.clone());
     let dt = config.dt;
-    let n_steps = (config.duration / dt).round().max(0.0) as usize;
+    let n_steps = n_steps(config);
     let mut state = StateVector::from(config.initial_state);
     let mut noise = config.noise.map(|n| (n, ChaCha8Rng::seed_from_u64(n.seed)));
-    let mut flight = Flight::default();
     for step_idx in 0..=n_steps {
         let t = step_idx as f64 * dt;
         if let Some(kind) = check_state(&state, config.divergence_bound) {
-            flight.diverged = Some(Divergence { t, kind });
-            break;
+            return Some(Divergence { t, kind });
         }
         let mut measured = state;
         if let Some((n, rng)) = noise.as_mut() {
@@ -149,13 +185,7 @@ pub fn fly(
         }
         let r = reference(t);
         let command: Command = cascade.update(&measured, &r, dt);
-        flight.t.push(t);
-        flight.state.push(state);
-        flight.reference.push(r);
-        flight
-            .attitude_reference
-            .push([command.phi_d, command.theta_d]);
-        flight.commanded.push(command.inputs);
+        let before = state;
         // The last sample's command is recorded but not applied: the flight ends at t_N.
         let applied = if step_idx < n_steps {
             quadrotor.step(
@@ -168,10 +198,50 @@ pub fn fly(
         } else {
             plant.allocate(&command.inputs)
         };
-        flight.controls.push(applied.inputs);
-        flight.rotor_speeds.push(applied.rotor_speeds);
+        recorder.record(&Sample {
+            t,
+            state: &before,
+            reference: &r,
+            command: &command,
+            applied: &applied,
+        });
     }
-    flight
+    None
+}
+
+/// Control periods of a flight: `duration / dt`, rounded.
+fn n_steps(config: &SimConfig) -> usize {
+    (config.duration / config.dt).round().max(0.0) as usize
+}
+
+impl Flight {
+    /// An empty flight with room for `n_samples` samples in every series.
+    #[must_use]
+    pub fn with_capacity(n_samples: usize) -> Self {
+        Self {
+            t: Vec::with_capacity(n_samples),
+            state: Vec::with_capacity(n_samples),
+            reference: Vec::with_capacity(n_samples),
+            attitude_reference: Vec::with_capacity(n_samples),
+            commanded: Vec::with_capacity(n_samples),
+            controls: Vec::with_capacity(n_samples),
+            rotor_speeds: Vec::with_capacity(n_samples),
+            diverged: None,
+        }
+    }
+}
+
+impl Recorder for Flight {
+    fn record(&mut self, sample: &Sample<'_>) {
+        self.t.push(sample.t);
+        self.state.push(*sample.state);
+        self.reference.push(*sample.reference);
+        self.attitude_reference
+            .push([sample.command.phi_d, sample.command.theta_d]);
+        self.commanded.push(sample.command.inputs);
+        self.controls.push(sample.applied.inputs);
+        self.rotor_speeds.push(sample.applied.rotor_speeds);
+    }
 }
 
 /// One sample of the standard normal distribution (Box-Muller; `rand_distr` is not a

@@ -6,10 +6,10 @@ use quad_demo::controller::{
     AttitudeInversion, AxisController, Cascade, CascadeConfig, FuzzyPd, FuzzyPdGains, GainsFile,
     PidSet,
 };
-use quad_demo::metrics::{metrics, DivergenceKind, Metrics};
+use quad_demo::metrics::{metrics, DivergenceKind, Metrics, RmseAccumulator};
 use quad_demo::model::{idx, Params};
 use quad_demo::pid::{Pid, PidGains};
-use quad_demo::sim::{fly, Flight, SensorNoise, SimConfig, Wind};
+use quad_demo::sim::{fly, fly_into, Flight, SensorNoise, SimConfig, Wind};
 use quad_demo::trajectory::{Helix, Reference};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -423,4 +423,49 @@ fn fuzzy_inner_loop_flies() {
     );
     let m = metrics(&flight);
     assert_rmse_below(&m, [0.4, 0.05, 0.02], [0.05, 0.05, 0.02]);
+}
+
+/// The streaming RMSE of `fly_into` (what the studies use) equals `metrics` of the stored
+/// flight bit for bit, on a noisy, windy flight and on one that diverges.
+#[test]
+fn streaming_rmse_equals_stored_flight_metrics() {
+    let gains = GainsFile::builtin();
+    let helix = Helix::default();
+    let noisy = SimConfig {
+        duration: 8.0,
+        noise: Some(SensorNoise {
+            seed: 5,
+            position_std: 0.002,
+            angle_std: 0.001,
+        }),
+        wind: Wind {
+            mean: [0.2, -0.1, 0.0],
+            gust: [0.1, 0.2, 0.0],
+            gust_period: 3.0,
+        },
+        ..SimConfig::default()
+    };
+    // Positive feedback on roll loses the vehicle (as in `divergence_is_flagged`).
+    let mut wild = gains;
+    wild.pid.roll.kp = -wild.pid.roll.kp;
+    for (g, diverges) in [(&gains, false), (&wild, true)] {
+        let config = &noisy;
+        let plant = Params::default();
+        let mut cascade = Cascade::pid(&g.pid, g.cascade, &plant);
+        let flight = fly(&plant, &mut cascade, |t| helix.sample(t), config);
+        let mut cascade = Cascade::pid(&g.pid, g.cascade, &plant);
+        let mut rmse = RmseAccumulator::new();
+        let diverged = fly_into(&plant, &mut cascade, |t| helix.sample(t), config, &mut rmse);
+        let m = metrics(&flight);
+        assert_eq!(diverged, m.diverged);
+        assert_eq!(diverged.is_some(), diverges);
+        // Bit patterns, so that NaN (no sample after 5 s in a flight lost before) compares.
+        let bits = |v: Vector3<f64>| v.map(f64::to_bits);
+        assert_eq!(bits(rmse.rmse()), bits(m.rmse));
+        assert_eq!(
+            bits(rmse.rmse_after_transient()),
+            bits(m.rmse_after_transient)
+        );
+        assert!(rmse.rmse().iter().all(|v| v.is_finite()));
+    }
 }

@@ -14,8 +14,9 @@ use rayon::prelude::*;
 
 use super::{Actuators, Family, GainSource, Outcome, Setup};
 use crate::controller::Cascade;
+use crate::metrics::RmseAccumulator;
 use crate::model::Params;
-use crate::sim::fly;
+use crate::sim::fly_into;
 
 /// Options of the sweep.
 #[derive(Debug, Clone, PartialEq)]
@@ -79,11 +80,18 @@ pub fn simulate(setup: &Setup, options: &FouOptions) -> anyhow::Result<Vec<FouPo
             let axes = controller.axes(&gains, &setup.base.pid, setup.sim.dt);
             let mut cascade = Cascade::new(axes, setup.base.cascade, &Params::default());
             let helix = setup.helix;
-            let flight = fly(&plant, &mut cascade, |t| helix.sample(t), &setup.sim);
+            let mut rmse = RmseAccumulator::new();
+            let diverged = fly_into(
+                &plant,
+                &mut cascade,
+                |t| helix.sample(t),
+                &setup.sim,
+                &mut rmse,
+            );
             Ok(FouPoint {
                 alpha,
                 beta,
-                outcome: Outcome::of(&flight),
+                outcome: Outcome::from_rmse(&rmse, diverged),
             })
         })
         .collect()

@@ -21,10 +21,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::controller::fuzzy::{self, FuzzyController, FuzzyGainSet};
 use crate::controller::{AttitudeInversion, Cascade, GainsFile, PidSet};
-use crate::metrics::metrics;
+use crate::metrics::{metrics, Divergence, RmseAccumulator};
 use crate::model::Params;
 use crate::pid::PidGains;
-use crate::sim::{fly, Flight, SimConfig};
+use crate::sim::{fly, fly_into, Flight, SimConfig};
 use crate::trajectory::Helix;
 
 /// The hand-set gains shipped with the crate.
@@ -596,11 +596,35 @@ impl Setup {
         fly(plant, &mut cascade, |t| helix.sample(t), sim)
     }
 
+    /// The RMSEs of [`Setup::fly_with`]'s flight, without storing it: what the Monte Carlo,
+    /// tuning and FOU studies need, identical to `Outcome::of(&self.fly_with(..))`.
+    #[must_use]
+    pub fn outcome_with(
+        &self,
+        family: Family,
+        gains: &GainConfig,
+        plant: &Params,
+        sim: &SimConfig,
+    ) -> Outcome {
+        let mut cascade = self.cascade(family, gains);
+        let helix = self.helix;
+        let mut rmse = RmseAccumulator::new();
+        let diverged = fly_into(plant, &mut cascade, |t| helix.sample(t), sim, &mut rmse);
+        Outcome::from_rmse(&rmse, diverged)
+    }
+
     /// The paper's scenario for `family` with gains from `source` and `actuators`.
     #[must_use]
     pub fn fly(&self, family: Family, source: GainSource, actuators: Actuators) -> Flight {
         let plant = actuators.apply(&Params::default());
         self.fly_with(family, self.gains(source), &plant, &self.sim)
+    }
+
+    /// The RMSEs of [`Setup::fly`]'s flight, without storing it.
+    #[must_use]
+    pub fn outcome(&self, family: Family, source: GainSource, actuators: Actuators) -> Outcome {
+        let plant = actuators.apply(&Params::default());
+        self.outcome_with(family, self.gains(source), &plant, &self.sim)
     }
 }
 
@@ -613,6 +637,16 @@ impl Outcome {
             rmse: m.rmse.into(),
             rmse_after: m.rmse_after_transient.into(),
             diverged_at: m.diverged.map(|d| d.t),
+        }
+    }
+
+    /// The RMSEs summed by a [`RmseAccumulator`] over a flight that ended with `diverged`.
+    #[must_use]
+    pub fn from_rmse(rmse: &RmseAccumulator, diverged: Option<Divergence>) -> Self {
+        Self {
+            rmse: rmse.rmse().into(),
+            rmse_after: rmse.rmse_after_transient().into(),
+            diverged_at: diverged.map(|d| d.t),
         }
     }
 

@@ -92,18 +92,27 @@ pub fn simulate(setup: &Setup) -> PaperReport {
     let results: Vec<(Row, Option<Flight>)> = jobs
         .par_iter()
         .map(|&(inversion_idx, inversion, source, actuators, family)| {
-            let flight = setups[inversion_idx].fly(family, source, actuators);
+            let keep = inversion_idx == 0
+                && source == GainSource::Tuned
+                && actuators == Actuators::Unlimited;
+            // Only the figure flights are stored; the others need their RMSEs alone.
+            let (outcome, flight) = if keep {
+                let flight = setups[inversion_idx].fly(family, source, actuators);
+                (Outcome::of(&flight), Some(flight))
+            } else {
+                (
+                    setups[inversion_idx].outcome(family, source, actuators),
+                    None,
+                )
+            };
             let row = Row {
                 family,
                 source,
                 actuators,
                 inversion,
-                outcome: Outcome::of(&flight),
+                outcome,
             };
-            let keep = inversion_idx == 0
-                && source == GainSource::Tuned
-                && actuators == Actuators::Unlimited;
-            (row, keep.then_some(flight))
+            (row, flight)
         })
         .collect();
     let simulation_time = start.elapsed();

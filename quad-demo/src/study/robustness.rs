@@ -200,7 +200,7 @@ pub fn simulate(
             );
             let row = families
                 .iter()
-                .map(|&family| Outcome::of(&setup.fly_with(family, gains, &d.plant, &d.sim)))
+                .map(|&family| setup.outcome_with(family, gains, &d.plant, &d.sim))
                 .collect();
             bar.inc(1);
             row

@@ -30,9 +30,7 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
-use super::{
-    Actuators, Family, FamilyRecord, GainConfig, Outcome, PidAxisGains, PidGainSet, Setup,
-};
+use super::{Actuators, Family, FamilyRecord, GainConfig, PidAxisGains, PidGainSet, Setup};
 use crate::controller::fuzzy::{FuzzyAxisGains, FuzzyGainSet};
 use crate::model::Params;
 
@@ -235,7 +233,7 @@ pub fn cost(setup: &Setup, family: Family, gains: &GainConfig, robust: bool) -> 
     let total: f64 = plants
         .iter()
         .map(|plant| {
-            let outcome = Outcome::of(&setup.fly_with(family, gains, plant, &setup.sim));
+            let outcome = setup.outcome_with(family, gains, plant, &setup.sim);
             match outcome.diverged_at {
                 Some(t) => DIVERGENCE_PENALTY * (2.0 - t / duration),
                 None => outcome.total(),
