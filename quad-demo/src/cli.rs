@@ -88,6 +88,9 @@ pub enum Command {
         /// Bound of the gust amplitude per horizontal axis (N).
         #[arg(long, default_value_t = Perturbation::default().wind_gust)]
         gust: f64,
+        /// Relative spread of each friction and drag coefficient (k_x..k_z, tau_x..tau_z).
+        #[arg(long, default_value_t = Perturbation::default().friction_spread)]
+        friction_spread: f64,
         /// Output directory.
         #[arg(long, default_value = "results")]
         out: PathBuf,
@@ -344,6 +347,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
             angle_noise,
             wind,
             gust,
+            friction_spread,
             out,
             common,
         } => {
@@ -354,6 +358,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
                 angle_noise,
                 wind_mean: wind,
                 wind_gust: gust,
+                friction_spread,
             };
             for (name, value) in [
                 ("--spread", spread),
@@ -361,6 +366,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
                 ("--angle-noise", angle_noise),
                 ("--wind", wind),
                 ("--gust", gust),
+                ("--friction-spread", friction_spread),
             ] {
                 anyhow::ensure!(
                     value.is_finite() && value >= 0.0,
@@ -368,6 +374,10 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
                 );
             }
             anyhow::ensure!(spread < 1.0, "--spread must be below 1, got {spread}");
+            anyhow::ensure!(
+                friction_spread <= 1.0,
+                "--friction-spread must be at most 1, got {friction_spread}"
+            );
             let start = Instant::now();
             let setup = common.setup()?;
             let options = RobustnessOptions {

@@ -6,9 +6,13 @@
 //! (`s` = [`Perturbation::spread`], 0.2; the controllers keep believing in Table 1),
 //! Gaussian sensor noise on positions and angles with its own seed, and a wind force in x
 //! and y: a constant part uniform in `[-mean, mean]` N plus a sinusoidal gust of amplitude
-//! uniform in `[0, gust]` N and period uniform in `[2, 8]` s. The paper states no
-//! disturbance (its conclusion leaves them to future work), so the ranges are ours (see
-//! [`Perturbation::default`]).
+//! uniform in `[0, gust]` N and period uniform in `[2, 8]` s, and last the six friction
+//! and drag coefficients of eqs 3-4 (`k_x, k_y, k_z, tau_x, tau_y, tau_z`) each scaled by an
+//! independent factor uniform in `[1 - f, 1 + f]` (`f` = [`Perturbation::friction_spread`],
+//! 0.2). The friction factors are drawn after everything else, so the other draws of a run
+//! are those of the study before friction was varied (`--friction-spread 0` reproduces
+//! its numbers). The paper states no disturbance (its conclusion leaves them to future
+//! work), so the ranges are ours (see [`Perturbation::default`]).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -37,13 +41,19 @@ pub struct Perturbation {
     pub wind_mean: f64,
     /// Bound of the gust amplitude per horizontal axis (N).
     pub wind_gust: f64,
+    /// Relative spread of the friction and drag coefficients `k_x, k_y, k_z, tau_x,
+    /// tau_y, tau_z` (each uniform in `[1 - f, 1 + f]`).
+    pub friction_spread: f64,
 }
 
 impl Default for Perturbation {
     /// ±20 % mass and inertia; noise 1 mm and 0.5 mrad (a motion-capture system; with
     /// the shared derivative filter of 10 ms, centimetre noise differentiated at 100 Hz
     /// saturates the outer loops of every family, see docs/REPRODUCTION.md); wind up to
-    /// 0.3 N constant (5 % of the weight) plus up to 0.2 N of gust.
+    /// 0.3 N constant (5 % of the weight) plus up to 0.2 N of gust; ±20 % on each
+    /// friction and drag coefficient, as on mass and inertia (Table 1 gives them with no
+    /// tolerance; at the helix's speed of about 0.3 m/s the friction force, about 2e-4 N,
+    /// is small beside the wind).
     fn default() -> Self {
         Self {
             spread: 0.2,
@@ -51,6 +61,7 @@ impl Default for Perturbation {
             angle_noise: 0.0005,
             wind_mean: 0.3,
             wind_gust: 0.2,
+            friction_spread: 0.2,
         }
     }
 }
@@ -157,6 +168,15 @@ pub fn draw(
         ],
         gust_period: rng.gen_range(2.0..=8.0),
     };
+    // Drawn last so that the draws above stay those of the study without friction spread.
+    let friction =
+        |rng: &mut ChaCha8Rng| rng.gen_range(1.0 - p.friction_spread..=1.0 + p.friction_spread);
+    plant.kx *= friction(&mut rng);
+    plant.ky *= friction(&mut rng);
+    plant.kz *= friction(&mut rng);
+    plant.tau_x *= friction(&mut rng);
+    plant.tau_y *= friction(&mut rng);
+    plant.tau_z *= friction(&mut rng);
     Draw {
         plant,
         sim: SimConfig {
@@ -336,7 +356,8 @@ pub fn markdown(report: &RobustnessReport) -> String {
     let _ = writeln!(
         text,
         "# Robustness\n\nWritten by `quad-demo robustness --runs {} --seed {}` ({} gains, {}). Each run: \
-         mass and inertias x U[{:.1}, {:.1}] each, sensor noise {} m / {} rad, wind in x and y \
+         mass and inertias x U[{:.1}, {:.1}] each, friction and drag coefficients (k_x, k_y, k_z, \
+         tau_x, tau_y, tau_z) x U[{:.1}, {:.1}] each, sensor noise {} m / {} rad, wind in x and y \
          U[-{wm}, {wm}] N plus gust U[0, {wg}] N with period U[2, 8] s; derivative filter tau_d = {tau} s; the same \
          draws for every controller. Norm RMSE = sqrt(x^2 + y^2 + z^2) in m over completed runs; \
          diverged runs are counted, not averaged.\n",
@@ -346,6 +367,8 @@ pub fn markdown(report: &RobustnessReport) -> String {
         o.actuators.label(),
         1.0 - p.spread,
         1.0 + p.spread,
+        1.0 - p.friction_spread,
+        1.0 + p.friction_spread,
         p.position_noise,
         p.angle_noise,
         wm = p.wind_mean,
@@ -443,11 +466,38 @@ mod tests {
         assert_ne!(a, draw(&base, Actuators::Unlimited, &p, 8, 3));
         for run in 0..50 {
             let d = draw(&base, Actuators::Capped, &p, 1, run);
-            let ratio = d.plant.mass / 0.65;
-            assert!((0.8..=1.2).contains(&ratio));
+            let nominal = Params::default();
+            for ratio in [
+                d.plant.mass / nominal.mass,
+                d.plant.kx / nominal.kx,
+                d.plant.kz / nominal.kz,
+                d.plant.tau_y / nominal.tau_y,
+            ] {
+                assert!((0.8..=1.2).contains(&ratio), "{ratio}");
+            }
+            assert_ne!(d.plant.kx, nominal.kx);
             assert!(d.sim.wind.mean[0].abs() <= p.wind_mean);
             assert!(d.plant.max_rotor_speed.is_some());
         }
+    }
+
+    #[test]
+    fn friction_is_drawn_last() {
+        // Without friction spread the other draws are unchanged and friction is nominal.
+        let base = SimConfig::default();
+        let p = Perturbation::default();
+        let none = Perturbation {
+            friction_spread: 0.0,
+            ..p
+        };
+        let (a, b) = (
+            draw(&base, Actuators::Unlimited, &p, 1, 9),
+            draw(&base, Actuators::Unlimited, &none, 1, 9),
+        );
+        assert_eq!(a.sim, b.sim);
+        assert_eq!((a.plant.mass, a.plant.iz), (b.plant.mass, b.plant.iz));
+        assert_eq!(b.plant.tau_z, Params::default().tau_z);
+        assert_ne!(a.plant.tau_z, b.plant.tau_z);
     }
 
     #[test]
