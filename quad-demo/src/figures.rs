@@ -186,7 +186,8 @@ fn draw_panel(
 /// The paper's figures from `report` into `out`: `fig6_mfs_it2.png`,
 /// `fig6_surface_t1.png`, `fig6_surface_it2_bmm.png`, `fig6_surface_it2_km.png`,
 /// `fig7_position.png`, `fig8_errors.png`, `fig9_attitude.png`, `fig10_path3d.png`,
-/// `fig11_rmse.png`.
+/// `fig11_rmse.png` (tuned gains), and Figs. 7-11 again with hand-set gains,
+/// `fig7_position_hand.png` to `fig11_rmse_hand.png`.
 ///
 /// # Errors
 /// When a figure cannot be drawn or written.
@@ -196,7 +197,24 @@ pub fn paper_figures(
     out: &Path,
 ) -> anyhow::Result<Vec<PathBuf>> {
     let mut files = fig6(setup, out)?;
-    let flights = &report.flights;
+    files.extend(flight_figures(report, GainSource::Tuned, out)?);
+    files.extend(flight_figures(report, GainSource::Hand, out)?);
+    Ok(files)
+}
+
+/// Figs. 7-11 for the flights of one gain source (unlimited rotors, main inversion);
+/// hand-set ones get the suffix `_hand`.
+fn flight_figures(
+    report: &PaperReport,
+    source: GainSource,
+    out: &Path,
+) -> anyhow::Result<Vec<PathBuf>> {
+    let (flights, suffix) = match source {
+        GainSource::Tuned => (&report.flights, ""),
+        GainSource::Hand => (&report.hand_flights, "_hand"),
+    };
+    let setting = format!("{} gains, unlimited rotors", source.label());
+    let mut files = Vec::new();
     let reference = flights
         .iter()
         .max_by_key(|(_, f)| f.t.len())
@@ -224,10 +242,10 @@ pub fn paper_figures(
             }
         })
         .collect();
-    let path = out.join("fig7_position.png");
+    let path = out.join(format!("fig7_position{suffix}.png"));
     stacked(
         &path,
-        "Fig. 7: position tracking (tuned gains, unlimited rotors)",
+        &format!("Fig. 7: position tracking ({setting})"),
         "t (s)",
         &panels,
     )?;
@@ -240,10 +258,10 @@ pub fn paper_figures(
             series: family_series(flights, |s, r| r.position[axis] - s[idx::X + axis]),
         })
         .collect();
-    let path = out.join("fig8_errors.png");
+    let path = out.join(format!("fig8_errors{suffix}.png"));
     stacked(
         &path,
-        "Fig. 8: position errors (tuned gains, unlimited rotors)",
+        &format!("Fig. 8: position errors ({setting})"),
         "t (s)",
         &panels,
     )?;
@@ -273,19 +291,24 @@ pub fn paper_figures(
             }
         })
         .collect();
-    let path = out.join("fig9_attitude.png");
+    let path = out.join(format!("fig9_attitude{suffix}.png"));
     stacked(
         &path,
-        "Fig. 9: attitude (tuned gains, unlimited rotors)",
+        &format!("Fig. 9: attitude ({setting})"),
         "t (s)",
         &panels,
     )?;
     files.push(path);
-    let path = out.join("fig10_path3d.png");
-    path3d(report, &path)?;
+    let path = out.join(format!("fig10_path3d{suffix}.png"));
+    path3d(flights, &format!("Fig. 10: 3D path ({setting})"), &path)?;
     files.push(path);
-    let path = out.join("fig11_rmse.png");
-    rmse_bars(report, &path)?;
+    let path = out.join(format!("fig11_rmse{suffix}.png"));
+    rmse_bars(
+        report,
+        source,
+        &format!("Fig. 11: RMSE per axis ({setting})"),
+        &path,
+    )?;
     files.push(path);
     Ok(files)
 }
@@ -358,20 +381,16 @@ fn fig6(setup: &Setup, out: &Path) -> anyhow::Result<Vec<PathBuf>> {
 }
 
 /// Fig. 10: 3D paths against the helix.
-fn path3d(report: &PaperReport, path: &Path) -> anyhow::Result<()> {
+fn path3d(flights: &[(Family, Flight)], title: &str, path: &Path) -> anyhow::Result<()> {
     ensure_font()?;
     let root = BitMapBackend::new(path, (1000, 900)).into_drawing_area();
     root.fill(&WHITE).map_err(draw_err(path))?;
-    let flights = &report.flights;
     let all = || flights.iter().flat_map(|(_, f)| f.state.iter());
     let xr = range(all().map(|s| s[idx::X]));
     let yr = range(all().map(|s| s[idx::Y]));
     let zr = range(all().map(|s| s[idx::Z]));
     let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "Fig. 10: 3D path (tuned gains, unlimited rotors)",
-            font(26.0),
-        )
+        .caption(title, font(26.0))
         .margin(20)
         .build_cartesian_3d(xr.0..xr.1, zr.0..zr.1, yr.0..yr.1)
         .map_err(draw_err(path))?;
@@ -429,17 +448,17 @@ fn path3d(report: &PaperReport, path: &Path) -> anyhow::Result<()> {
 }
 
 /// Fig. 11: RMSE bars per axis: the paper's Table 3, ours over the whole run and ours for
-/// t >= 5 s (tuned gains, unlimited rotors, main inversion).
-fn rmse_bars(report: &PaperReport, path: &Path) -> anyhow::Result<()> {
+/// t >= 5 s (gains of `source`, unlimited rotors, main inversion).
+fn rmse_bars(
+    report: &PaperReport,
+    source: GainSource,
+    title: &str,
+    path: &Path,
+) -> anyhow::Result<()> {
     ensure_font()?;
     let root = BitMapBackend::new(path, (WIDTH, 500)).into_drawing_area();
     root.fill(&WHITE).map_err(draw_err(path))?;
-    let root = root
-        .titled(
-            "Fig. 11: RMSE per axis (tuned gains, unlimited rotors)",
-            font(24.0),
-        )
-        .map_err(draw_err(path))?;
+    let root = root.titled(title, font(24.0)).map_err(draw_err(path))?;
     let areas = root.split_evenly((1, 3));
     let panels: [(&str, Bars); 3] = [
         (
@@ -455,7 +474,7 @@ fn rmse_bars(report: &PaperReport, path: &Path) -> anyhow::Result<()> {
                 .iter()
                 .filter_map(|&f| {
                     report
-                        .row(f, GainSource::Tuned, Actuators::Unlimited, report.inversion)
+                        .row(f, source, Actuators::Unlimited, report.inversion)
                         .map(|r| (f, r.outcome.rmse))
                 })
                 .collect(),
@@ -466,7 +485,7 @@ fn rmse_bars(report: &PaperReport, path: &Path) -> anyhow::Result<()> {
                 .iter()
                 .filter_map(|&f| {
                     report
-                        .row(f, GainSource::Tuned, Actuators::Unlimited, report.inversion)
+                        .row(f, source, Actuators::Unlimited, report.inversion)
                         .map(|r| (f, r.outcome.rmse_after))
                 })
                 .collect(),

@@ -57,6 +57,11 @@ fn paper_writes_tables_series_and_figures() {
         "fig9_attitude.png",
         "fig10_path3d.png",
         "fig11_rmse.png",
+        "fig7_position_hand.png",
+        "fig8_errors_hand.png",
+        "fig9_attitude_hand.png",
+        "fig10_path3d_hand.png",
+        "fig11_rmse_hand.png",
     ] {
         let path = dir.path().join(name);
         assert!(path.is_file(), "{name} missing");
@@ -82,10 +87,22 @@ fn paper_writes_tables_series_and_figures() {
     assert!(md.contains(&format!("{:.4}", row.outcome.rmse[0])));
     let csv = std::fs::read_to_string(dir.path().join("table3.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + report.rows.len());
+    // The hand-set figures draw other flights than the tuned ones.
+    assert_eq!(report.hand_flights.len(), Family::ALL.len());
+    assert_ne!(
+        std::fs::read(dir.path().join("fig7_position.png")).unwrap(),
+        std::fs::read(dir.path().join("fig7_position_hand.png")).unwrap()
+    );
     let series = std::fs::read_to_string(dir.path().join("timeseries.csv")).unwrap();
     assert_eq!(series.lines().count(), 1 + 601);
     assert!(series.lines().next().unwrap().contains("it2_fpd_x"));
-    for name in ["fig7_position.png", "fig11_rmse.png", "fig10_path3d.png"] {
+    for name in [
+        "fig7_position.png",
+        "fig11_rmse.png",
+        "fig10_path3d.png",
+        "fig7_position_hand.png",
+        "fig11_rmse_hand.png",
+    ] {
         let dark = dark_pixels_in_title(&dir.path().join(name), 40);
         assert!(
             dark > 200,

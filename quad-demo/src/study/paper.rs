@@ -4,7 +4,8 @@
 //! gains and both attitude inversions, beside the paper's own Table 3.
 //!
 //! Files written to the output directory: `table3.md`, `table3.csv`, `timeseries.csv`
-//! and the figures of [`crate::figures::paper_figures`].
+//! (tuned gains) and the figures of [`crate::figures::paper_figures`] (Figs. 7-11 with
+//! tuned gains, and again with hand-set gains as `*_hand.png`).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -47,6 +48,8 @@ pub struct PaperReport {
     pub inversion: AttitudeInversion,
     /// The flights of the figures: tuned gains, unlimited rotors, main inversion.
     pub flights: Vec<(Family, Flight)>,
+    /// The same with hand-set gains (the `_hand` figures).
+    pub hand_flights: Vec<(Family, Flight)>,
     /// Wall-clock time of the simulations (all flights).
     pub simulation_time: Duration,
     /// Files written.
@@ -92,9 +95,7 @@ pub fn simulate(setup: &Setup) -> PaperReport {
     let results: Vec<(Row, Option<Flight>)> = jobs
         .par_iter()
         .map(|&(inversion_idx, inversion, source, actuators, family)| {
-            let keep = inversion_idx == 0
-                && source == GainSource::Tuned
-                && actuators == Actuators::Unlimited;
+            let keep = inversion_idx == 0 && actuators == Actuators::Unlimited;
             // Only the figure flights are stored; the others need their RMSEs alone.
             let (outcome, flight) = if keep {
                 let flight = setups[inversion_idx].fly(family, source, actuators);
@@ -118,9 +119,13 @@ pub fn simulate(setup: &Setup) -> PaperReport {
     let simulation_time = start.elapsed();
     let mut rows = Vec::with_capacity(results.len());
     let mut flights = Vec::new();
+    let mut hand_flights = Vec::new();
     for (row, flight) in results {
         if let Some(flight) = flight {
-            flights.push((row.family, flight));
+            match row.source {
+                GainSource::Tuned => flights.push((row.family, flight)),
+                GainSource::Hand => hand_flights.push((row.family, flight)),
+            }
         }
         rows.push(row);
     }
@@ -128,6 +133,7 @@ pub fn simulate(setup: &Setup) -> PaperReport {
         rows,
         inversion: main,
         flights,
+        hand_flights,
         simulation_time,
         files: Vec::new(),
     }
