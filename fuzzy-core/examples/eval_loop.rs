@@ -47,6 +47,21 @@ fn main() {
     }
     let ns = start.elapsed().as_secs_f64() * 1e9 / n as f64;
     println!("{kind} {reducer:?}: {ns:.1} ns per evaluation (checksum {sum})");
+    let columns: Vec<Vec<f64>> = (0..2)
+        .map(|i| points.iter().map(|p| p[i]).collect())
+        .collect();
+    let inputs: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
+    let mut column = vec![0.0; n];
+    let mut batch = fuzzy_core::batch::BatchScratch::new(&plan);
+    let mut best = f64::INFINITY;
+    for _ in 0..5 {
+        let start = std::time::Instant::now();
+        plan.eval_batch(&inputs, &mut batch, &mut [column.as_mut_slice()])
+            .expect("columns of equal length");
+        best = best.min(start.elapsed().as_secs_f64() * 1e9 / n as f64);
+    }
+    let sum: f64 = column.iter().sum();
+    println!("{kind} {reducer:?} batch: {best:.2} ns per point, best of 5 (checksum {sum})");
     let start = std::time::Instant::now();
     let mut sum = 0.0;
     for p in &points {

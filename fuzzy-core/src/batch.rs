@@ -32,7 +32,8 @@ use crate::it2::{IntervalMf, Lower};
 use crate::mf::Shape;
 use crate::norm::{SNorm, TNorm};
 use crate::plan::{
-    activate, apply_hedge, CosPoints, EvalError, Op, OutputKind, OutputPlan, Plan, Scratch,
+    activate, apply_hedge, CosPoints, EvalError, Op, OutputKind, OutputPlan, PairLayout, Plan,
+    Scratch,
 };
 use crate::reduce::TypeReducer;
 use crate::rule::Activation;
@@ -90,10 +91,30 @@ pub struct BatchScratch {
     all_chains: bool,
     /// Indexed by output.
     kernels: Vec<OutputKernel>,
+    /// A rule table fired and inferred in one pass (see [`TableKernel`]).
+    table: Option<TableKernel>,
     /// Per-point inference of outputs without a lane kernel.
     scalar: Scratch,
     /// Indexed by output: the last output, for [`NoFire::Previous`].
     previous: Vec<f64>,
+}
+
+/// A two-input rule table whose only output is accumulated while its cells fire, in rule
+/// order, with no strengths stored: the scalar pair kernels' sums (plan/table.rs) over all
+/// cells, the unfired ones adding exact zeros.
+#[derive(Clone, Copy, Debug)]
+enum TableKernel {
+    /// Type-1 weighted average (or sum) of constant conclusions.
+    Weighted {
+        layout: PairLayout,
+        weighted_sum: bool,
+    },
+    /// IT2 centre of sets under a point reducer: BMM(m, n), or Nie-Tan when `bmm` is
+    /// `None`.
+    Point {
+        layout: PairLayout,
+        bmm: Option<(f64, f64)>,
+    },
 }
 
 /// How a slot's grades are computed over lanes.
@@ -176,6 +197,7 @@ impl BatchScratch {
             finite_grades: false,
             all_chains: false,
             kernels: vec![OutputKernel::PerPoint; n_outputs],
+            table: None,
             scalar: Scratch::new(plan),
             previous: vec![f64::NAN; n_outputs],
         }
@@ -335,6 +357,7 @@ impl Plan {
                         TNorm::Product | TNorm::Minimum
                     )
             });
+        scratch.table = self.table_kernel(scratch);
         scratch.needs_lower = self
             .blocks
             .iter()
@@ -343,6 +366,142 @@ impl Plan {
                 .kernels
                 .iter()
                 .any(|k| matches!(k, OutputKernel::PerPoint));
+    }
+
+    /// The fused kernel of a two-input rule table with one output, when it has one.
+    fn table_kernel(&self, scratch: &BatchScratch) -> Option<TableKernel> {
+        let table = self.table.as_ref()?;
+        let layout = table.pair_layout()?;
+        let and = self.blocks.first()?.and;
+        if !scratch.finite_grades || self.outputs.len() != 1 || and != TNorm::Product {
+            return None;
+        }
+        if let Some((value, weighted_sum)) = table.fused_weighted() {
+            return value
+                .iter()
+                .all(|v| v.is_finite())
+                .then_some(TableKernel::Weighted {
+                    layout,
+                    weighted_sum,
+                });
+        }
+        let OutputKind::Sugeno {
+            reducer,
+            cos: Some(cos),
+            grouping: None,
+            ..
+        } = &self.outputs[0].kind
+        else {
+            return None;
+        };
+        let one_point_per_rule = cos.rule.len() == self.rules.len()
+            && cos.rule.iter().enumerate().all(|(k, &r)| r as usize == k);
+        if self.kind != SystemType::Interval2
+            || !one_point_per_rule
+            || !cos.mid.iter().all(|m| m.is_finite())
+        {
+            return None;
+        }
+        let bmm = match *reducer {
+            TypeReducer::Bmm { m, n } => Some((m, n)),
+            TypeReducer::NieTan => None,
+            _ => return None,
+        };
+        Some(TableKernel::Point { layout, bmm })
+    }
+
+    /// Fires a rule table's cells over lanes and accumulates its only output (see
+    /// [`TableKernel`]). Grades are finite and non-negative here, so an unfired cell adds
+    /// +0.0 to every sum, which is the scalar code's skip.
+    fn table_lanes(&self, kernel: TableKernel, scratch: &BatchScratch) -> Lane {
+        let (TableKernel::Weighted { layout, .. } | TableKernel::Point { layout, .. }) = kernel;
+        let weights = self.table.as_ref().map_or(&[][..], |t| t.weights());
+        let cells = (0..layout.outer_terms).flat_map(|i| {
+            (0..layout.inner_terms).map(move |j| {
+                let cell = i * layout.outer_stride + j * layout.inner_stride;
+                let (t0, t1) = if layout.outer_first { (i, j) } else { (j, i) };
+                (cell, layout.slot[0] + t0, layout.slot[1] + t1)
+            })
+        });
+        let mut y = ZERO;
+        match kernel {
+            TableKernel::Weighted { weighted_sum, .. } => {
+                let value = self
+                    .table
+                    .as_ref()
+                    .and_then(|t| t.fused_weighted())
+                    .map_or(&[][..], |(v, _)| v);
+                let (mut sum_w, mut sum_wz) = (ZERO, ZERO);
+                for (cell, s0, s1) in cells {
+                    let (a, b) = (&scratch.mu_hi[s0], &scratch.mu_hi[s1]);
+                    let (weight, v) = (weights[cell], value[cell]);
+                    // 1 * x = x exactly: skip the common case.
+                    if weight == 1.0 {
+                        for l in 0..LANES {
+                            let g = a[l] * b[l];
+                            sum_w[l] += g;
+                            sum_wz[l] += g * v;
+                        }
+                    } else {
+                        for l in 0..LANES {
+                            let g = weight * (a[l] * b[l]);
+                            sum_w[l] += g;
+                            sum_wz[l] += g * v;
+                        }
+                    }
+                }
+                for l in 0..LANES {
+                    let v = if weighted_sum {
+                        sum_wz[l]
+                    } else {
+                        sum_wz[l] / sum_w[l]
+                    };
+                    y[l] = if sum_w[l] > 0.0 { v } else { f64::NAN };
+                }
+            }
+            TableKernel::Point { bmm, .. } => {
+                let OutputKind::Sugeno { cos: Some(cos), .. } = &self.outputs[0].kind else {
+                    unreachable!("point table kernels are chosen for centre-of-sets outputs")
+                };
+                // Strengths are finite and non-negative: something fired exactly where
+                // the upper sum is positive, which `bmm` and `nie_tan` test.
+                let mut sums = CosSums {
+                    lo_c: ZERO,
+                    lo_sum: ZERO,
+                    hi_c: ZERO,
+                    hi_sum: ZERO,
+                    fired: [1; LANES],
+                };
+                for (cell, s0, s1) in cells {
+                    let (weight, m) = (weights[cell], cos.mid[layout.first_rule + cell]);
+                    let (a_lo, b_lo) = (&scratch.mu_lo[s0], &scratch.mu_lo[s1]);
+                    let (a_hi, b_hi) = (&scratch.mu_hi[s0], &scratch.mu_hi[s1]);
+                    let mut add = |l: usize, w_lo: f64, w_hi: f64| {
+                        sums.lo_c[l] += w_lo * m;
+                        sums.lo_sum[l] += w_lo;
+                        sums.hi_c[l] += w_hi * m;
+                        sums.hi_sum[l] += w_hi;
+                    };
+                    // `ordered_lower` in plan.rs, then the weight (1 * x = x exactly).
+                    if weight == 1.0 {
+                        for l in 0..LANES {
+                            let (lo, hi) = (a_lo[l] * b_lo[l], a_hi[l] * b_hi[l]);
+                            add(l, if lo > hi { hi } else { lo }, hi);
+                        }
+                    } else {
+                        for l in 0..LANES {
+                            let (lo, hi) = (a_lo[l] * b_lo[l], a_hi[l] * b_hi[l]);
+                            add(l, weight * if lo > hi { hi } else { lo }, weight * hi);
+                        }
+                    }
+                }
+                y = match bmm {
+                    Some((m, n)) => sums.bmm(m, n),
+                    None => sums.nie_tan(),
+                };
+            }
+        }
+        y
     }
 
     fn output_kernel(&self, output: &OutputPlan) -> OutputKernel {
@@ -434,6 +593,20 @@ impl Plan {
             }
         }
 
+        // 3 and 4 in one pass for rule tables.
+        if let Some(kernel) = scratch.table {
+            scratch.y[0] = self.table_lanes(kernel, scratch);
+        } else {
+            self.fire_and_infer(scratch);
+        }
+
+        // 5. Policies.
+        self.policies(&refused, len, scratch);
+    }
+
+    /// Stages 3 and 4 of a chunk: strengths of every rule, then every output.
+    fn fire_and_infer(&self, scratch: &mut BatchScratch) {
+        let it2 = self.kind == SystemType::Interval2;
         // 3. Firing, into the strengths in place. Type-1 grades are degenerate intervals,
         // so the upper fold serves both ends.
         for (rule_idx, rule) in self.rules.iter().enumerate() {
@@ -513,14 +686,16 @@ impl Plan {
         if per_point {
             self.infer_per_point(scratch);
         }
+    }
 
-        // 5. Policies.
+    /// Stage 5 of a chunk: the no-fire and range-lock policies, and refused points.
+    fn policies(&self, refused: &[u64; LANES], len: usize, scratch: &mut BatchScratch) {
         let in_order = self
             .outputs
             .iter()
             .any(|o| matches!(o.no_fire, NoFire::Previous | NoFire::Error));
         if in_order {
-            self.policies_in_order(&refused, len, scratch);
+            self.policies_in_order(refused, len, scratch);
         } else {
             for (output, y) in self.outputs.iter().zip(scratch.y.iter_mut()) {
                 let fallback = match output.no_fire {
@@ -949,7 +1124,7 @@ fn tnorm(t: TNorm, acc: &mut Lane, b: &Lane) {
     }
 }
 
-/// The sums of `midpoint_sums` in reduce/point.rs over lanes, with the fired mask of the
+/// The sums of `unsorted_sums` in reduce/point.rs over lanes, with the fired mask of the
 /// plan's centre-of-sets gather.
 struct CosSums {
     lo_c: Lane,
@@ -959,7 +1134,7 @@ struct CosSums {
     fired: [u64; LANES],
 }
 
-/// Left points then right points, accumulated in the order the scalar reducers use.
+/// The points in link order, accumulated as the scalar point reducers do.
 #[inline]
 fn cos_sums(cos: &CosPoints, scratch: &BatchScratch) -> CosSums {
     let mut sums = CosSums {
@@ -969,38 +1144,24 @@ fn cos_sums(cos: &CosPoints, scratch: &BatchScratch) -> CosSums {
         hi_sum: ZERO,
         fired: [0; LANES],
     };
-    for (&rule_idx, &c) in cos.left_rule.iter().zip(&cos.left_c) {
+    for (&rule_idx, &m) in cos.rule.iter().zip(&cos.mid) {
         let (lo, hi) = (
             &scratch.w_lo[rule_idx as usize],
             &scratch.w_hi[rule_idx as usize],
         );
         for l in 0..LANES {
-            sums.lo_c[l] += lo[l] * c;
-            sums.hi_c[l] += hi[l] * c;
-        }
-    }
-    for (&rule_idx, &c) in cos.right_rule.iter().zip(&cos.right_c) {
-        let (lo, hi) = (
-            &scratch.w_lo[rule_idx as usize],
-            &scratch.w_hi[rule_idx as usize],
-        );
-        for l in 0..LANES {
-            sums.lo_c[l] += lo[l] * c;
-            sums.hi_c[l] += hi[l] * c;
+            sums.lo_c[l] += lo[l] * m;
             sums.lo_sum[l] += lo[l];
+            sums.hi_c[l] += hi[l] * m;
             sums.hi_sum[l] += hi[l];
             sums.fired[l] |= u64::from(hi[l] > 0.0);
         }
-    }
-    for l in 0..LANES {
-        sums.lo_c[l] *= 0.5;
-        sums.hi_c[l] *= 0.5;
     }
     sums
 }
 
 impl CosSums {
-    /// `bmm` in reduce/point.rs.
+    /// `bmm_of` in reduce/point.rs.
     #[inline]
     fn bmm(&self, m: f64, n: f64) -> Lane {
         let mut y = ZERO;
@@ -1018,7 +1179,7 @@ impl CosSums {
         y
     }
 
-    /// `nie_tan` in reduce/point.rs.
+    /// `nie_tan_of` in reduce/point.rs.
     #[inline]
     fn nie_tan(&self) -> Lane {
         let mut y = ZERO;
@@ -1108,27 +1269,17 @@ fn exact_search<const LEFT: bool>(
     let mut best = ZERO;
     let mut found = [0u64; LANES];
     let mut y = ZERO;
-    if LEFT {
-        best = [f64::INFINITY; LANES];
-    } else {
-        for l in lanes.clone() {
-            let v = num[l] / den[l];
-            let valid = !v.is_nan();
-            best[l] = if valid { v } else { f64::NEG_INFINITY };
-            found[l] = u64::from(valid);
-        }
-    }
-    // The scalar plan leaves unfired points (upper strength 0) out of the reduction, so
-    // only the switch points it tries count here: fired points, and on the right not the
-    // first fired one (the scalar code adds that one apart, for the all-upper sums).
-    let mut first_fired = [n; LANES];
-    if !LEFT {
-        for i in (0..n).rev() {
-            let hi = &scratch.w_hi[rules[i] as usize];
-            for l in lanes.clone() {
-                first_fired[l] = if hi[l] != 0.0 { i } else { first_fired[l] };
-            }
-        }
+    // Both ends start from the all-lower sums (`exact_left` / `exact_right`).
+    for l in lanes.clone() {
+        let v = num[l] / den[l];
+        let valid = !v.is_nan();
+        let none = if LEFT {
+            f64::INFINITY
+        } else {
+            f64::NEG_INFINITY
+        };
+        best[l] = if valid { v } else { none };
+        found[l] = u64::from(valid);
     }
     // Left: n steps (i = 0..n); right: n - 1 steps (i = n - 1..1) then index 0 apart.
     let steps = if LEFT { n } else { n - 1 };
@@ -1143,8 +1294,7 @@ fn exact_search<const LEFT: bool>(
             num[l] += d * c[i];
             den[l] += d;
             let v = num[l] / den[l];
-            let tried = hi[l] != 0.0 && (LEFT || i > first_fired[l]);
-            let better = tried && if LEFT { v < best[l] } else { v > best[l] };
+            let better = if LEFT { v < best[l] } else { v > best[l] };
             best[l] = if better { v } else { best[l] };
             found[l] |= u64::from(better);
         }
@@ -1158,6 +1308,11 @@ fn exact_search<const LEFT: bool>(
             let d = hi[l] - lo[l];
             num[l] += d * c[0];
             den[l] += d;
+            // The all-upper sums are a candidate too.
+            let v = num[l] / den[l];
+            let better = v > best[l];
+            best[l] = if better { v } else { best[l] };
+            found[l] |= u64::from(better);
         }
     }
     for l in lanes {

@@ -18,6 +18,8 @@ mod scratch;
 mod sparse;
 mod table;
 
+pub(crate) use table::PairLayout;
+
 pub(crate) use compile::apply_hedge;
 pub(crate) use fire::{activate, ordered_lower};
 pub use scratch::Scratch;
@@ -130,6 +132,10 @@ pub(crate) struct CosPoints {
     pub(crate) right_rule: Vec<u32>,
     /// Right consequent ends, ascending.
     pub(crate) right_c: Vec<f64>,
+    /// Rule of each point in link order, and the midpoint of its consequent (the point
+    /// reducers' sums run in this order: `reduce_unsorted`).
+    pub(crate) rule: Vec<u32>,
+    pub(crate) mid: Vec<f64>,
 }
 
 #[derive(Clone, Debug)]

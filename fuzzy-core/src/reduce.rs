@@ -275,6 +275,32 @@ impl TypeReducer {
         }
     }
 
+    /// The point reducers (Nie-Tan, BMM, LBMM) on points in any order, which need no
+    /// sorting: point `i` has the consequent interval `[c_lo[i], c_hi[i]]` and the firing
+    /// grades `lo[i] <= hi[i]`; each rule's point is its interval's midpoint (LBMM: the
+    /// left end for the lower grades, the right end for the upper ones). `None` for the
+    /// reducers that need sorted points. Plans use this, so the sums run in rule order
+    /// (which lets batches accumulate them while firing); equal to [`TypeReducer::reduce`]
+    /// up to rounding.
+    #[must_use]
+    pub fn reduce_unsorted(
+        &self,
+        c_lo: &[f64],
+        c_hi: &[f64],
+        lo: &[f64],
+        hi: &[f64],
+    ) -> Option<Reduced> {
+        let y = match *self {
+            TypeReducer::NieTan => point::nie_tan_of(point::unsorted_sums(c_lo, c_hi, lo, hi)),
+            TypeReducer::Bmm { m, n } => {
+                point::bmm_of(point::unsorted_sums(c_lo, c_hi, lo, hi), m, n)
+            }
+            TypeReducer::Lbmm { m, n } => point::lbmm_unsorted(c_lo, c_hi, lo, hi, m, n),
+            _ => return None,
+        };
+        Some(point_result(y))
+    }
+
     /// [`reduce`](TypeReducer::reduce), or `None` when the output is NaN (nothing fired,
     /// or NaN input).
     #[must_use]

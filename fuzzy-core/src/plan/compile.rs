@@ -206,11 +206,21 @@ impl Compiler {
                                 };
                             let (left_rule, left_c) = resolve(left, false);
                             let (right_rule, right_c) = resolve(right, true);
+                            let (rule, mid) = self.links[links.start as usize..links.end as usize]
+                                .iter()
+                                .map(|link| {
+                                    let c = consequents[link.term as usize].eval(&[]);
+                                    // As `unsorted_sums` in reduce/point.rs computes it.
+                                    (link.rule, 0.5 * (c.lower + c.upper))
+                                })
+                                .unzip();
                             Some(CosPoints {
                                 left_rule,
                                 left_c,
                                 right_rule,
                                 right_c,
+                                rule,
+                                mid,
                             })
                         }
                         _ => None,

@@ -190,6 +190,15 @@ impl Plan {
         if !scratch.agg_hi[..n].iter().any(|&w| w > 0.0) {
             return nan_reduced();
         }
+        // The point reducers need no sorting: their sums run in point order.
+        if let Some(reduced) = reducer.reduce_unsorted(
+            &scratch.c_lo[..n],
+            &scratch.c_hi[..n],
+            &scratch.agg_lo[..n],
+            &scratch.agg_hi[..n],
+        ) {
+            return reduced;
+        }
         let (left, right): (&[u32], &[u32]) = match orders {
             Some((left, right)) => (
                 &self.orders[left.start as usize..left.end as usize],

@@ -67,6 +67,8 @@ const MAX_TERMS: usize = 8;
 #[derive(Clone, Debug)]
 struct Axis {
     input: usize,
+    /// Number of terms.
+    terms: usize,
     /// First slot.
     base: usize,
     /// Support starts and ends, ascending; `+inf` past the last term, so that padding is
@@ -212,6 +214,7 @@ impl Table {
             }
             let mut axis = Axis {
                 input,
+                terms: len,
                 base,
                 lo: [f64::INFINITY; MAX_TERMS],
                 hi: [f64::INFINITY; MAX_TERMS],
@@ -256,6 +259,50 @@ impl Table {
                 .collect(),
             weighted,
         })
+    }
+}
+
+/// Where a two-input table's cells are, for the batch kernels: rule `first_rule + i *
+/// outer_stride + j * inner_stride` loads slot `slot[0] + t0` and slot `slot[1] + t1`, with
+/// `(t0, t1) = (i, j)` when `outer_first`, else `(j, i)`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PairLayout {
+    pub(crate) first_rule: usize,
+    pub(crate) outer_terms: usize,
+    pub(crate) inner_terms: usize,
+    pub(crate) outer_stride: usize,
+    pub(crate) inner_stride: usize,
+    pub(crate) outer_first: bool,
+    pub(crate) slot: [usize; 2],
+}
+
+impl Table {
+    /// The layout of a two-input table.
+    pub(crate) fn pair_layout(&self) -> Option<PairLayout> {
+        let pair = self.pair.as_ref()?;
+        let (outer, inner) = (self.nest[0] as usize, self.nest[1] as usize);
+        Some(PairLayout {
+            first_rule: self.first_rule as usize,
+            outer_terms: pair[outer].terms,
+            inner_terms: pair[inner].terms,
+            outer_stride: self.stride[outer] as usize,
+            inner_stride: self.stride[inner] as usize,
+            outer_first: outer == 0,
+            slot: [pair[0].base, pair[1].base],
+        })
+    }
+
+    /// Rule weights, from the first rule.
+    pub(crate) fn weights(&self) -> &[f64] {
+        &self.weight
+    }
+
+    /// The conclusions of the only output when it is a type-1 weighted average of a pair,
+    /// from the first rule, and whether it is a weighted sum.
+    pub(crate) fn fused_weighted(&self) -> Option<(&[f64], bool)> {
+        let value = self.fused.as_deref()?;
+        let weighted_sum = self.weighted[0].as_ref().is_some_and(|w| w.weighted_sum);
+        Some((value, weighted_sum))
     }
 }
 
@@ -842,6 +889,17 @@ fn pair_cos(
     }
     if !fired {
         return super::infer::nan_reduced();
+    }
+    // The point reducers need no sorting: their sums run in rule order, as in
+    // `center_of_sets` (the points it keeps besides these add exact zeros).
+    let mut c_lo = [0.0f64; MAX_CELLS];
+    let mut c_hi = [0.0f64; MAX_CELLS];
+    for k in 0..n {
+        c_lo[k] = cos.left_c[cells[k] as usize];
+        c_hi[k] = cos.right_c[cells[k] as usize];
+    }
+    if let Some(reduced) = reducer.reduce_unsorted(&c_lo[..n], &c_hi[..n], &w_lo[..n], &w_hi[..n]) {
+        return reduced;
     }
     // Kept points in each sorted order: insertion sort of the few fired cells by rank.
     let mut order = [0u8; MAX_CELLS];

@@ -11,8 +11,9 @@ use super::NO_SWITCH;
 /// with its minimizing `k` (the smallest one on ties), for `c` ascending and `0 <= lo <= hi`.
 ///
 /// This is the ground truth the iterative reducers are tested against. Every switch point
-/// in `0..n` is evaluated; the "all lower" vertex is not needed, because moving weight onto
-/// the smallest point never raises the average.
+/// in `0..n` is evaluated, and the "all lower" vertex too (reported as `k = 0`): in exact
+/// arithmetic it is never below the minimum, but trying it makes the rounded result
+/// independent of points whose grades are all 0, which plans leave out.
 ///
 /// Computed as `(S + sum_{i<=k} d_i c_i) / (D + sum_{i<=k} d_i)` with `S = sum lo c`,
 /// `D = sum lo` and `d = hi - lo >= 0`: the denominator only ever adds non-negative terms,
@@ -42,8 +43,12 @@ pub fn exact_left(c: &[f64], lo: &[f64], hi: &[f64]) -> (f64, u32) {
         num += lo[i] * c[i];
         den += lo[i];
     }
-    let mut best = f64::INFINITY;
-    let mut best_k = NO_SWITCH;
+    // The all-lower sums are a candidate too (reported as switch point 0): then points
+    // whose grades are all 0 never change the result, which lets plans leave them out.
+    let y = num / den;
+    let valid = !y.is_nan();
+    let mut best = if valid { y } else { f64::INFINITY };
+    let mut best_k = if valid { 0 } else { NO_SWITCH };
     for k in 0..n {
         // Here `num`, `den` are the sums with the upper grades on `0..k`.
         let d = hi[k] - lo[k];
@@ -77,6 +82,8 @@ pub fn exact_left(c: &[f64], lo: &[f64], hi: &[f64]) -> (f64, u32) {
 /// when only the rules at the smallest point fired and their lower grades are 0, every
 /// `k` gives 0/0, while the all-upper vertex gives `y_r = c[0]`. That value is returned
 /// with the switch point [`NO_SWITCH`] (read it as -1: "the upper grades everywhere").
+/// The all-upper vertex is a candidate in general too (reported as `k = 0`), for the reason
+/// given in [`exact_left`].
 ///
 /// # Panics
 ///
@@ -108,16 +115,20 @@ pub fn exact_right(c: &[f64], lo: &[f64], hi: &[f64]) -> (f64, u32) {
         best = if better { y } else { best };
         best_k = if better { k as u32 } else { best_k };
     }
-    // All upper: reached by adding index 0; only needed when no switch point had a
-    // positive denominator.
+    // All upper: reached by adding index 0; a candidate like the others (reported as
+    // switch point 0, see `exact_left`).
     let d = hi[0] - lo[0];
     num += d * c[0];
     den += d;
     if !(den > 0.0) || num.is_nan() {
         return (f64::NAN, NO_SWITCH);
     }
+    let y = num / den;
     if best_k == NO_SWITCH {
-        return (num / den, NO_SWITCH);
+        return (y, NO_SWITCH);
+    }
+    if y > best {
+        return (y, 0);
     }
     (best, best_k)
 }

@@ -116,3 +116,64 @@ pub(super) fn lbmm(firings: &SortedFirings<'_>, m: f64, n: f64) -> f64 {
     let lower = if lo_sum > 0.0 { lo_c / lo_sum } else { upper };
     m * lower + n * upper
 }
+
+/// The sums of the point reducers over points in any order: point `i` has the consequent
+/// interval `[c_lo[i], c_hi[i]]` (its midpoint `m_i`) and the grades `lo[i] <= hi[i]`.
+/// Returns `(sum lo m, sum lo, sum hi m, sum hi)`, accumulated in the order given.
+#[inline]
+pub(crate) fn unsorted_sums(c_lo: &[f64], c_hi: &[f64], lo: &[f64], hi: &[f64]) -> [f64; 4] {
+    let mut sums = [0.0; 4];
+    for (((&cl, &ch), &lo), &hi) in c_lo.iter().zip(c_hi).zip(lo).zip(hi) {
+        let m = 0.5 * (cl + ch);
+        sums[0] += lo * m;
+        sums[1] += lo;
+        sums[2] += hi * m;
+        sums[3] += hi;
+    }
+    sums
+}
+
+/// Nie-Tan from [`unsorted_sums`].
+#[inline]
+pub(crate) fn nie_tan_of([lo_c, lo_sum, hi_c, hi_sum]: [f64; 4]) -> f64 {
+    if !(hi_sum > 0.0) {
+        return f64::NAN;
+    }
+    (lo_c + hi_c) / (lo_sum + hi_sum)
+}
+
+/// BMM from [`unsorted_sums`].
+#[inline]
+pub(crate) fn bmm_of([lo_c, lo_sum, hi_c, hi_sum]: [f64; 4], m: f64, n: f64) -> f64 {
+    if !(hi_sum > 0.0) || lo_sum.is_nan() {
+        return f64::NAN;
+    }
+    let upper = hi_c / hi_sum;
+    let lower = if lo_sum > 0.0 { lo_c / lo_sum } else { upper };
+    m * lower + n * upper
+}
+
+/// LBMM over points in any order (lower grades with left ends, upper with right ends).
+#[inline]
+pub(crate) fn lbmm_unsorted(
+    c_lo: &[f64],
+    c_hi: &[f64],
+    lo: &[f64],
+    hi: &[f64],
+    m: f64,
+    n: f64,
+) -> f64 {
+    let (mut lo_c, mut lo_sum, mut hi_c, mut hi_sum) = (0.0, 0.0, 0.0, 0.0);
+    for (((&cl, &ch), &lo), &hi) in c_lo.iter().zip(c_hi).zip(lo).zip(hi) {
+        lo_c += lo * cl;
+        lo_sum += lo;
+        hi_c += hi * ch;
+        hi_sum += hi;
+    }
+    if !(hi_sum > 0.0) || lo_sum.is_nan() {
+        return f64::NAN;
+    }
+    let upper = hi_c / hi_sum;
+    let lower = if lo_sum > 0.0 { lo_c / lo_sum } else { upper };
+    m * lower + n * upper
+}
