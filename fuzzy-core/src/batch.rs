@@ -94,6 +94,10 @@ pub struct BatchScratch {
     scalar: Scratch,
     /// Indexed by output: the last output, for [`NoFire::Previous`].
     previous: Vec<f64>,
+    /// One point's inputs and outputs, for plans evaluated point by point (formulas that
+    /// read outputs).
+    point_in: Vec<f64>,
+    point_out: Vec<f64>,
 }
 
 /// How a slot's grades are computed over lanes.
@@ -178,12 +182,15 @@ impl BatchScratch {
             kernels: vec![OutputKernel::PerPoint; n_outputs],
             scalar: Scratch::new(plan),
             previous: vec![f64::NAN; n_outputs],
+            point_in: vec![0.0; plan.inputs.len()],
+            point_out: vec![0.0; n_outputs],
         }
     }
 
     /// Forgets previous outputs (for [`NoFire::Previous`]).
     pub fn reset(&mut self) {
         self.previous.fill(f64::NAN);
+        self.scalar.reset();
     }
 }
 
@@ -346,6 +353,13 @@ impl Plan {
     }
 
     fn output_kernel(&self, output: &OutputPlan) -> OutputKernel {
+        // Hedged strengths and formulas have no lane kernel.
+        let links = &self.links[output.links.start as usize..output.links.end as usize];
+        let formulas = matches!(&output.kind, OutputKind::Sugeno { consequents, .. }
+            if consequents.iter().any(|c| matches!(c, crate::plan::Consequent::Formula(_))));
+        if formulas || links.iter().any(|link| link.is_hedged()) {
+            return OutputKernel::PerPoint;
+        }
         match (&output.kind, self.kind) {
             (
                 OutputKind::Sugeno {
@@ -377,6 +391,20 @@ impl Plan {
     /// Evaluates points `start..start + len` (`len <= LANES`) into `scratch.y`.
     fn chunk(&self, inputs: &[&[f64]], start: usize, len: usize, scratch: &mut BatchScratch) {
         debug_assert!((1..=LANES).contains(&len));
+        if self.formulas_read_outputs {
+            // Each output reads the ones before it after their policies: [`Plan::eval`]
+            // point by point is the definition, so it is used as is.
+            for l in 0..len {
+                for (x, column) in scratch.point_in.iter_mut().zip(inputs) {
+                    *x = column[start + l];
+                }
+                self.eval(&scratch.point_in, &mut scratch.scalar, &mut scratch.point_out);
+                for (y, &v) in scratch.y.iter_mut().zip(&scratch.point_out) {
+                    y[l] = v;
+                }
+            }
+            return;
+        }
         // 1. Inputs. The lanes past `len` repeat the last point, so they compute
         // something harmless and are never written out.
         // Masks as u64 per lane, the width of the f64 lanes, so that they vectorize alongside.
@@ -657,6 +685,9 @@ impl Plan {
                         sum_w[l] += if fired { g } else { 0.0 };
                         sum_wz[l] += if fired { g * v } else { 0.0 };
                     }
+                }
+                crate::plan::Consequent::Formula(_) => {
+                    unreachable!("outputs with formulas are inferred point by point")
                 }
                 crate::plan::Consequent::Linear(linear) => {
                     for l in 0..LANES {

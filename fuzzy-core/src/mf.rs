@@ -538,68 +538,58 @@ impl Mf {
         )
     }
 
-    /// The x at which a monotonic function takes the grade `grade` (Tsukamoto inference),
-    /// within the output range `[min, max]`.
+    /// The x at which a monotonic function takes the grade `grade` (Tsukamoto inference).
     ///
     /// `grade` is first clamped to `[0, height]` and normalised by the height w = grade / height.
-    /// The inverses (fuzzylite's `tsukamoto()` per term, pyfuzzylite 8):
+    /// The inverses (fuzzylite's `tsukamoto()` per term, fuzzylite 8 and pyfuzzylite 8):
     /// - `Ramp`: start + (end - start) w;
     /// - `Sigmoid`: inflection + ln(1 / w - 1) / -slope;
     /// - `SShape`: start + (end - start) sqrt(w / 2) for w <= 1/2, else
     ///   end - (end - start) sqrt((1 - w) / 2); `ZShape` mirrored;
     /// - `Concave`: (inflection - end) / w + 2 end - inflection.
     ///
-    /// Where the inverse is infinite or undefined (w = 0 or 1 for a sigmoid, w = 0 for a
-    /// concave) the result is `min` at the low end of the curve and `max` at the high end,
-    /// as fuzzylite's `Sigmoid::tsukamoto` does. Finite inverses are returned exactly, even
-    /// outside `[min, max]`.
+    /// The inverses are returned as computed, even outside the output range and where they
+    /// are infinite: a sigmoid at w = 1 gives +inf (positive slope) or -inf (negative
+    /// slope), at w = 0 the opposite infinity, a concave at w = 0 an infinity (NaN when
+    /// inflection = end). That is fuzzylite 8's `Sigmoid::tsukamoto(y) = i + log(h / y - 1)
+    /// / -s` with no special case, and what its recorded outputs show (`tsukamoto.fld`:
+    /// +-inf where a rule fires with degree exactly 1). fuzzylite 6 returned the range ends
+    /// there instead; this crate did so before too. Callers skip unfired rules (w = 0).
     ///
     /// Deviations from fuzzylite 6 (C++), whose `SShape::tsukamoto` takes
     /// `end + sqrt(..)` (beyond the curve) and whose `Concave::tsukamoto` divides by
-    /// `membership(activationDegree)`: both are bugs, fixed in pyfuzzylite; we use the
-    /// exact inverses.
+    /// `membership(activationDegree)`: both are bugs, fixed in fuzzylite 8 and pyfuzzylite;
+    /// we use the exact inverses.
     ///
     /// Returns NaN for a NaN grade, a height-0 function, or a shape that is not
     /// [monotonic](Mf::is_monotonic).
     #[must_use]
-    pub fn tsukamoto(&self, grade: f64, min: f64, max: f64) -> f64 {
+    pub fn tsukamoto(&self, grade: f64) -> f64 {
         if grade.is_nan() || self.height == 0.0 {
             return f64::NAN;
         }
         let w = (grade / self.height).clamp(0.0, 1.0);
-        let (z, increasing) = match self.shape {
-            Shape::Ramp { start, end } => (start + (end - start) * w, start <= end),
+        match self.shape {
+            Shape::Ramp { start, end } => start + (end - start) * w,
             Shape::Sigmoid { inflection, slope } => {
-                (inflection + math::ln(1.0 / w - 1.0) / -slope, slope > 0.0)
+                inflection + math::ln(1.0 / w - 1.0) / -slope
             }
             Shape::SShape { start, end } => {
-                let z = if w <= 0.5 {
+                if w <= 0.5 {
                     start + (end - start) * math::sqrt(0.5 * w)
                 } else {
                     end - (end - start) * math::sqrt(0.5 * (1.0 - w))
-                };
-                (z, true)
+                }
             }
             Shape::ZShape { start, end } => {
-                let z = if w <= 0.5 {
+                if w <= 0.5 {
                     end - (end - start) * math::sqrt(0.5 * w)
                 } else {
                     start + (end - start) * math::sqrt(0.5 * (1.0 - w))
-                };
-                (z, false)
+                }
             }
-            Shape::Concave { inflection, end } => (
-                (inflection - end) / w + 2.0 * end - inflection,
-                inflection <= end,
-            ),
-            _ => return f64::NAN,
-        };
-        if z.is_finite() {
-            z
-        } else if (w < 0.5) == increasing {
-            min
-        } else {
-            max
+            Shape::Concave { inflection, end } => (inflection - end) / w + 2.0 * end - inflection,
+            _ => f64::NAN,
         }
     }
 
@@ -1748,31 +1738,32 @@ mod tests {
     #[test]
     fn tsukamoto_hand_points() {
         let r = Mf::ramp(2.0, 6.0).unwrap();
-        close(r.tsukamoto(0.25, 0.0, 10.0), 3.0);
+        close(r.tsukamoto(0.25), 3.0);
         let r_down = Mf::ramp(6.0, 2.0).unwrap().with_height(0.5).unwrap();
-        close(r_down.tsukamoto(0.25, 0.0, 10.0), 4.0); // w = 1/2
+        close(r_down.tsukamoto(0.25), 4.0); // w = 1/2
         let s = Mf::sigmoid(1.0, 2.0).unwrap();
-        close(s.tsukamoto(0.5, 0.0, 10.0), 1.0);
-        close(s.tsukamoto(0.0, 0.0, 10.0), 0.0); // the low end: min
-        close(s.tsukamoto(1.0, 0.0, 10.0), 10.0); // the high end: max
+        close(s.tsukamoto(0.5), 1.0);
+        // fuzzylite 8: the asymptotes are infinite, not the range ends.
+        assert_eq!(s.tsukamoto(0.0), f64::NEG_INFINITY);
+        assert_eq!(s.tsukamoto(1.0), f64::INFINITY);
         let s_down = Mf::sigmoid(1.0, -2.0).unwrap();
-        close(s_down.tsukamoto(1.0, 0.0, 10.0), 0.0);
-        close(s_down.tsukamoto(0.0, 0.0, 10.0), 10.0);
+        assert_eq!(s_down.tsukamoto(1.0), f64::NEG_INFINITY);
+        assert_eq!(s_down.tsukamoto(0.0), f64::INFINITY);
         let sh = Mf::s_shape(1.0, 5.0).unwrap();
-        close(sh.tsukamoto(0.125, 0.0, 10.0), 2.0);
-        close(sh.tsukamoto(0.875, 0.0, 10.0), 4.0);
+        close(sh.tsukamoto(0.125), 2.0);
+        close(sh.tsukamoto(0.875), 4.0);
         let z = Mf::z_shape(1.0, 5.0).unwrap();
-        close(z.tsukamoto(0.875, 0.0, 10.0), 2.0);
-        close(z.tsukamoto(0.125, 0.0, 10.0), 4.0);
+        close(z.tsukamoto(0.875), 2.0);
+        close(z.tsukamoto(0.125), 4.0);
         let c = Mf::concave(2.0, 4.0).unwrap();
-        close(c.tsukamoto(0.5, 0.0, 10.0), 2.0);
-        close(c.tsukamoto(1.0, 0.0, 10.0), 4.0);
-        close(c.tsukamoto(0.0, -3.0, 10.0), -3.0);
+        close(c.tsukamoto(0.5), 2.0);
+        close(c.tsukamoto(1.0), 4.0);
+        assert_eq!(c.tsukamoto(0.0), f64::NEG_INFINITY);
         assert!(Mf::triangle(0.0, 1.0, 2.0)
             .unwrap()
-            .tsukamoto(0.5, 0.0, 2.0)
+            .tsukamoto(0.5)
             .is_nan());
-        assert!(s.tsukamoto(f64::NAN, 0.0, 1.0).is_nan());
+        assert!(s.tsukamoto(f64::NAN).is_nan());
         assert!(s.is_monotonic());
         assert!(!Mf::gaussian(0.0, 1.0).unwrap().is_monotonic());
     }

@@ -25,6 +25,7 @@ pub(crate) use sparse::Sparse;
 
 use crate::defuzz::{Defuzzifier, SamplePoints};
 use crate::exact::ExactOutput;
+use crate::formula::{Formula, FormulaVars};
 use crate::interval::Interval;
 use crate::it2::IntervalMf;
 use crate::norm::{Hedge, SNorm, TNorm};
@@ -54,6 +55,14 @@ pub struct Plan {
     pub(crate) outputs: Vec<OutputPlan>,
     /// Conclusions, grouped by output (each output owns `links` of its own).
     pub(crate) links: Vec<Link>,
+    /// Hedges on the strengths of Sugeno and Tsukamoto links (see [`Link::hedges`]),
+    /// concatenated, each link's as written (applied right to left).
+    pub(crate) link_hedges: Vec<Hedge>,
+    /// Deepest stack a formula consequent needs (0 without formulas).
+    pub(crate) max_formula_stack: usize,
+    /// True when a formula reads an output: each output then depends on the ones before
+    /// it at the same point, after their policies (batches run point by point).
+    pub(crate) formulas_read_outputs: bool,
     /// Sampled implied sets of Mamdani outputs, lower grades (equal to `set_hi` for type-1).
     pub(crate) set_lo: Vec<f64>,
     /// Sampled implied sets of Mamdani outputs, upper grades.
@@ -149,6 +158,17 @@ pub(crate) struct Link {
     pub(crate) implication: TNorm,
     /// Offset of the sampled implied set in `set_lo`/`set_hi` (Mamdani only).
     pub(crate) set: u32,
+    /// Range in `Plan::link_hedges` of the hedges on this link's strength (Sugeno and
+    /// Tsukamoto; empty for Mamdani links, whose hedges are sampled into the set).
+    pub(crate) hedges: (u32, u32),
+}
+
+impl Link {
+    /// True when the link hedges its strength.
+    #[inline]
+    pub(crate) fn is_hedged(&self) -> bool {
+        self.hedges.0 != self.hedges.1
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -199,15 +219,55 @@ pub(crate) enum OutputKind {
 pub(crate) enum Consequent {
     Constant(Interval),
     Linear(Linear),
+    Formula(Formula),
 }
 
 impl Consequent {
+    /// The consequent at inputs `x`; `outputs` (the outputs' current values) and `degree`
+    /// are read by formulas only, on `stack`.
     #[inline]
-    fn eval(&self, inputs: &[f64]) -> Interval {
+    fn value(&self, x: &[f64], outputs: &[f64], degree: f64, stack: &mut [f64]) -> Interval {
         match self {
             Consequent::Constant(c) => *c,
-            Consequent::Linear(linear) => Interval::point(linear.eval(inputs)),
+            Consequent::Linear(linear) => Interval::point(linear.eval(x)),
+            Consequent::Formula(formula) => Interval::point(formula.eval(
+                &FormulaVars {
+                    inputs: x,
+                    outputs,
+                    degree,
+                },
+                stack,
+            )),
         }
+    }
+
+    /// The value of a constant consequent.
+    #[inline]
+    fn constant(&self) -> Option<Interval> {
+        match self {
+            Consequent::Constant(c) => Some(*c),
+            _ => None,
+        }
+    }
+}
+
+impl Plan {
+    /// A link's strength `w` after the link's hedges (right to left).
+    #[inline]
+    pub(crate) fn hedged(&self, link: &Link, w: f64) -> f64 {
+        self.link_hedges[link.hedges.0 as usize..link.hedges.1 as usize]
+            .iter()
+            .rev()
+            .fold(w, |g, &h| h.apply(g))
+    }
+
+    /// [`Plan::hedged`] on an interval strength (decreasing hedges swap the ends).
+    #[inline]
+    pub(crate) fn hedged_interval(&self, link: &Link, w: Interval) -> Interval {
+        self.link_hedges[link.hedges.0 as usize..link.hedges.1 as usize]
+            .iter()
+            .rev()
+            .fold(w, |g, &h| apply_hedge(h, g))
     }
 }
 

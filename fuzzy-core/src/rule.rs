@@ -101,8 +101,12 @@ pub struct Consequent {
     pub output: OutputId,
     /// The term of that output.
     pub term: TermId,
-    /// Hedges on the output set, applied right to left (Mamdani outputs only; MATLAB's
-    /// negative consequent index is `[Not]`).
+    /// Hedges, applied right to left. On a Mamdani output they hedge the output set
+    /// (MATLAB's negative consequent index is `[Not]`); on a Sugeno or Tsukamoto output,
+    /// which has no set to hedge, they hedge the rule's firing strength for this
+    /// conclusion, as fuzzylite's `Consequent::modify` does for every output (after the
+    /// rule's weight and the block's activation, before grouping; a rule that did not fire
+    /// stays unfired even under `not` or `any`).
     pub hedges: Vec<Hedge>,
 }
 

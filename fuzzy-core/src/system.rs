@@ -6,6 +6,7 @@
 
 use crate::defuzz::{Defuzzifier, Integration};
 use crate::error::{BuildError, Result};
+use crate::formula::{Formula, Var};
 use crate::id::{InputId, OutputId, TermId};
 use crate::interval::Interval;
 use crate::it2::IntervalMf;
@@ -182,6 +183,9 @@ pub enum OutputSet {
     Constant(Interval),
     /// A linear function of the inputs (TSK order 1).
     Linear(Linear),
+    /// A formula over the inputs, the outputs and the firing degree (fuzzylite's
+    /// `Function` term; see [`crate::formula`]). A Sugeno consequent.
+    Formula(Formula),
 }
 
 /// A term of an output variable.
@@ -517,6 +521,34 @@ impl System {
         for output in &self.outputs {
             check.add_output(output.clone())?;
         }
+        // Formulas may read any output, including later ones (their previous values), so
+        // output indices are checked once all outputs are known.
+        for output in &self.outputs {
+            for term in &output.terms {
+                if let OutputSet::Formula(formula) = &term.set {
+                    let mut bad = None;
+                    formula.expr().for_each_var(&mut |var| {
+                        if let Var::Output(j) = var {
+                            if j >= self.outputs.len() {
+                                bad.get_or_insert(j);
+                            }
+                        }
+                    });
+                    if let Some(j) = bad {
+                        return Err(BuildError::InvalidParameter {
+                            what: "formula",
+                            detail: format!(
+                                "term '{}' of output '{}' reads output {} of {}",
+                                term.name,
+                                output.name,
+                                j + 1,
+                                self.outputs.len()
+                            ),
+                        });
+                    }
+                }
+            }
+        }
         for block in &self.blocks {
             check.check_block(block)?;
         }
@@ -594,6 +626,30 @@ impl System {
                         });
                     }
                 }
+                OutputSet::Formula(formula) => {
+                    let mut bad: Option<String> = None;
+                    formula.expr().for_each_var(&mut |var| {
+                        let why = match var {
+                            Var::Input(i) if i >= self.inputs.len() => {
+                                format!("reads input {} of {}", i + 1, self.inputs.len())
+                            }
+                            Var::Degree if self.kind == SystemType::Interval2 => String::from(
+                                "reads the firing degree, an interval in an interval type-2 system",
+                            ),
+                            _ => return,
+                        };
+                        bad.get_or_insert(why);
+                    });
+                    if let Some(why) = bad {
+                        return Err(BuildError::InvalidParameter {
+                            what: "formula",
+                            detail: format!(
+                                "term '{}' of output '{}' {why}",
+                                term.name, output.name
+                            ),
+                        });
+                    }
+                }
                 OutputSet::Set(_) => {}
             }
         }
@@ -659,15 +715,6 @@ impl System {
                         detail: format!(
                             "output '{}' has no term with index {}",
                             output.name, consequent.term.0
-                        ),
-                    });
-                }
-                if !consequent.hedges.is_empty() && output.method() != Ok(OutputMethod::Mamdani) {
-                    return Err(BuildError::Incompatible {
-                        detail: format!(
-                            "rule {}: hedges on the conclusion need a Mamdani output, '{}' is not",
-                            rule_idx + 1,
-                            output.name
                         ),
                     });
                 }

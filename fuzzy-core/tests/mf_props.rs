@@ -139,7 +139,7 @@ proptest! {
     #[test]
     fn tsukamoto_inverts_eval(mf in arb_monotonic(), w in 0.001..0.999f64) {
         let grade = w * mf.height();
-        let z = mf.tsukamoto(grade, -1e6, 1e6);
+        let z = mf.tsukamoto(grade);
         prop_assert!(z.is_finite());
         // Steps (start == end) have no inverse inside the jump; the step point is returned.
         let at = mf.eval(z);

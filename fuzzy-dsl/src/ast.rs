@@ -436,6 +436,14 @@ pub enum TermBody {
     /// A number (a TSK constant) or an expression linear in the inputs (a TSK linear
     /// consequent such as `2*E - dE + 0.1`).
     Expr(Expr),
+    /// `formula(TEXT)`: a TSK consequent given by a formula over the inputs, the outputs
+    /// and the firing degree `x` (see [`crate::formula`]), kept as written.
+    Formula {
+        /// The text between the parentheses.
+        text: String,
+        /// The span of `text`.
+        span: Span,
+    },
     /// `[lo, hi]`: an interval TSK constant.
     Interval {
         /// The lower end.

@@ -45,6 +45,7 @@ pub mod diagnostics;
 pub mod fis;
 pub mod fll;
 pub mod formats;
+pub mod formula;
 mod lower;
 mod parse;
 mod print;

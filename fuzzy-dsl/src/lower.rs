@@ -9,7 +9,9 @@
 
 use std::collections::HashMap;
 
+use fuzzy_core::formula::Var;
 use fuzzy_core::mf::Shape;
+use fuzzy_core::Formula;
 use fuzzy_core::{
     Activation, BuildError, Comparison, Consequent, Defuzzifier, Hedge, Input, InputId,
     Integration, Interval, IntervalMf, Linear, Mf, NanInput, NoFire, OutOfRange, Output, OutputId,
@@ -42,6 +44,7 @@ pub fn lower(
         errors: Vec::new(),
         constants: HashMap::new(),
         input_names: Vec::new(),
+        output_names: Vec::new(),
     };
     let system = lowerer.file(file, overrides);
     if lowerer.errors.is_empty() {
@@ -66,6 +69,8 @@ struct Lowerer<'a> {
     constants: HashMap<String, Spanned<f64>>,
     /// Input names by `InputId`, for linear consequents.
     input_names: Vec<String>,
+    /// Output names by `OutputId`, for formulas.
+    output_names: Vec<String>,
 }
 
 /// The settings of the `system` block, each with the span of its value.
@@ -516,6 +521,7 @@ impl Lowerer<'_> {
         }
         self.check_unique_variables(&inputs, &outputs);
         self.input_names = inputs.iter().map(|block| block.name.name.clone()).collect();
+        self.output_names = outputs.iter().map(|block| block.name.name.clone()).collect();
         let n_errors = self.errors.len();
         // A variable with a reported problem is not added: the engine would only report
         // it again, less precisely.
@@ -716,6 +722,43 @@ impl Lowerer<'_> {
     }
 
     /// A linear function of the inputs, or `None` (as `Ok`) if it refers to no input.
+    /// A `formula(...)` consequent: names are inputs, then outputs, then `x` (the firing
+    /// degree) when no variable is called `x`; then the constants `pi` and `e`.
+    fn formula(&mut self, text: &str, span: Span, kind: SystemType) -> Option<OutputSet> {
+        let mut vars: Vec<(&str, Var)> = Vec::new();
+        vars.extend(self.input_names.iter().enumerate().map(|(i, n)| (n.as_str(), Var::Input(i))));
+        vars.extend(self.output_names.iter().enumerate().map(|(i, n)| (n.as_str(), Var::Output(i))));
+        vars.push(("x", Var::Degree));
+        let expr = match crate::formula::parse_formula(text, &vars) {
+            Ok(expr) => expr,
+            Err(e) => {
+                let at = Span::new(span.start + e.range.start, span.start + e.range.end);
+                let mut diagnostic = self.diag(at, e.message);
+                if let Some(hint) = e.hint {
+                    diagnostic = diagnostic.with_hint(hint);
+                }
+                self.push(diagnostic);
+                return None;
+            }
+        };
+        let mut reads_degree = false;
+        expr.for_each_var(&mut |v| reads_degree |= v == Var::Degree);
+        if reads_degree && kind == SystemType::Interval2 {
+            self.error(
+                span,
+                "a formula of an interval type-2 system cannot read the firing degree 'x', an interval there",
+            );
+            return None;
+        }
+        match Formula::new(expr) {
+            Ok(formula) => Some(OutputSet::Formula(formula)),
+            Err(e) => {
+                self.error(span, e.to_string());
+                None
+            }
+        }
+    }
+
     fn linear(&mut self, expr: &Expr) -> Option<(Linear, bool)> {
         let n_inputs = self.input_names.len();
         let mut uses_input = false;
@@ -1441,6 +1484,13 @@ impl Lowerer<'_> {
                     );
                     terms.push(None);
                 }
+                TermBody::Formula { span, .. } => {
+                    self.error(
+                        *span,
+                        "a term of an input needs a membership function: formulas are TSK consequents",
+                    );
+                    terms.push(None);
+                }
             }
         }
         let (lo, hi) = range?;
@@ -1496,6 +1546,7 @@ impl Lowerer<'_> {
                         OutputSet::Constant(Interval::point(linear.constant))
                     }
                 }),
+                TermBody::Formula { text, span } => self.formula(text, *span, kind),
                 TermBody::Interval { lo, hi, span } => {
                     let lo = self.finite(lo, "the lower end");
                     let hi = self.finite(hi, "the upper end");
@@ -2470,7 +2521,7 @@ fn infer_kind(inputs: &[&VarBlock], outputs: &[&VarBlock]) -> SystemType {
                         .any(|arg| matches!(arg.value, ArgValue::Range(..)))
             }
             TermBody::Interval { .. } => true,
-            TermBody::Expr(_) => false,
+            TermBody::Expr(_) | TermBody::Formula { .. } => false,
         });
     if is_it2 {
         SystemType::Interval2

@@ -285,6 +285,8 @@ fn rule_word(grammar_rule: Rule) -> Option<&'static str> {
         Rule::term => "a term 'NAME = ...'",
         Rule::interval_const => "an interval '[lo, hi]'",
         Rule::mf_term => "a membership function name",
+        Rule::formula_term => "a formula 'formula(...)'",
+        Rule::formula_text => "a formula",
         Rule::lower_clause => "'lower'",
         Rule::height_mod => "'height'",
         Rule::blur_mod => "'blur'",
@@ -643,6 +645,15 @@ impl Builder<'_> {
                     }
                 }
                 TermBody::Mf(mf)
+            }
+            Rule::formula_term => {
+                let text = kids(body_pair)
+                    .find(|p| p.as_rule() == Rule::formula_text)
+                    .expect("a formula has a text");
+                TermBody::Formula {
+                    span: span_of(&text),
+                    text: text.as_str().to_owned(),
+                }
             }
             _ => TermBody::Expr(self.expr(body_pair)),
         };

@@ -298,6 +298,7 @@ fn term_body(term: &Term) -> String {
         TermBody::Mf(mf) => mf_term(mf),
         TermBody::Expr(e) => expr(e),
         TermBody::Interval { lo, hi, .. } => format!("[{}, {}]", expr(lo), expr(hi)),
+        TermBody::Formula { text, .. } => format!("formula({text})"),
     }
 }
 
@@ -682,6 +683,13 @@ rules {
             2 => mf,
             1 => expr().prop_map(TermBody::Expr),
             1 => (expr(), expr()).prop_map(|(lo, hi)| TermBody::Interval { lo, hi, span: Span::default() }),
+            1 => prop_oneof![
+                Just("sin(E) / E"),
+                Just("fabs(U - x)"),
+                Just(" (1 + (2)) * pow(E, 2) "),
+                Just("~E^2 % 3"),
+            ]
+            .prop_map(|text| TermBody::Formula { text: text.to_owned(), span: Span::default() }),
         ];
         (ident(), body).prop_map(|(name, body)| Term {
             name,

@@ -7,6 +7,7 @@
 
 use std::fmt;
 
+use fuzzy_core::formula::Var;
 use fuzzy_core::it2::Lower as LowerMf;
 use fuzzy_core::mf::Shape;
 use fuzzy_core::{
@@ -15,6 +16,7 @@ use fuzzy_core::{
     TNorm, TypeReducer,
 };
 
+use crate::formula::{print_formula, Flavor};
 use crate::ast::{
     Antecedent, Arg, ArgValue, BinOp, Call, CmpOp, Expr, File, Ident, Item, Lower, LowerModifier,
     MfTerm, Proposition, Rule, RuleEntry, RulesBlock, Setting, Span, StringLit, SystemBlock, Term,
@@ -63,7 +65,7 @@ pub fn raise(system: &System) -> Result<File, RaiseError> {
     for output in system.outputs() {
         items.push(Item::Output(output_block(
             output,
-            system.kind(),
+            system,
             &input_names,
         )?));
     }
@@ -269,9 +271,10 @@ fn input_block(input: &fuzzy_core::Input, kind: SystemType) -> Result<VarBlock, 
 
 fn output_block(
     output: &Output,
-    kind: SystemType,
+    system: &System,
     inputs: &[&str],
 ) -> Result<VarBlock, RaiseError> {
+    let kind = system.kind();
     let is_mamdani = output
         .terms()
         .iter()
@@ -327,6 +330,12 @@ fn output_block(
                 span: Span::default(),
             },
             OutputSet::Linear(linear) => TermBody::Expr(linear_expr(linear, inputs)?),
+            OutputSet::Formula(formula) => TermBody::Formula {
+                text: formula_text(system, formula).map_err(|message| RaiseError {
+                    message: format!("term '{}' of output '{}': {message}", term.name, output.name()),
+                })?,
+                span: Span::default(),
+            },
         };
         terms.push(Term {
             name: term_name(&term.name, output.name())?,
@@ -341,6 +350,32 @@ fn output_block(
         terms,
         span: Span::default(),
     })
+}
+
+/// A formula in the language's syntax: variables by name, the firing degree as `x`
+/// (which a variable called `x` would shadow, so that is refused).
+fn formula_text(system: &System, formula: &fuzzy_core::Formula) -> Result<String, String> {
+    let names: Vec<&str> = system
+        .inputs()
+        .iter()
+        .map(fuzzy_core::Input::name)
+        .chain(system.outputs().iter().map(Output::name))
+        .collect();
+    let mut reads_degree = false;
+    formula
+        .expr()
+        .for_each_var(&mut |v| reads_degree |= v == Var::Degree);
+    if reads_degree && names.contains(&"x") {
+        return Err(String::from(
+            "the formula reads the firing degree 'x', but a variable is called 'x'",
+        ));
+    }
+    let name_of = |var: Var| match var {
+        Var::Input(i) => system.inputs().get(i).map_or("", |v| v.name()).to_owned(),
+        Var::Output(i) => system.outputs().get(i).map_or("", |v| v.name()).to_owned(),
+        Var::Degree => String::from("x"),
+    };
+    Ok(print_formula(formula.expr(), &name_of, Flavor::Fz))
 }
 
 /// `c1*x1 + c2*x2 + ... + k`, leaving out zero coefficients. Lowering folds it back to the

@@ -362,7 +362,9 @@ fn points(system: &System, scratch: &Scratch, output_idx: usize, x: &[f64]) -> V
         match &output.terms()[term].set {
             OutputSet::Constant(c) => Some(*c),
             OutputSet::Linear(linear) => Some(Interval::point(linear.eval(&clamped(system, x)))),
-            OutputSet::Set(_) => None,
+            // A formula may read the firing degree and other outputs: its value is the
+            // plan's business, not repeated here.
+            OutputSet::Set(_) | OutputSet::Formula(_) => None,
         }
     };
     match output.aggregation {

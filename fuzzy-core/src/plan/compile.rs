@@ -27,6 +27,7 @@ impl System {
 struct Compiler {
     ops: Vec<Op>,
     links: Vec<Link>,
+    link_hedges: Vec<Hedge>,
     set_lo: Vec<f64>,
     set_hi: Vec<f64>,
     grids: Vec<f64>,
@@ -98,6 +99,8 @@ impl Compiler {
         let mut max_terms = 1;
         let mut max_exact_pieces = 0;
         let mut max_exact_vertices = 0;
+        let mut max_formula_stack = 0;
+        let mut formulas_read_outputs = false;
         for (output_idx, output) in system.outputs().iter().enumerate() {
             let first_link = self.links.len() as u32;
             let method = output.method()?;
@@ -110,11 +113,18 @@ impl Compiler {
                         } else {
                             0
                         };
+                        // Mamdani hedges are in the sampled set; the others hedge the
+                        // strength.
+                        let hedges_start = self.link_hedges.len() as u32;
+                        if method != OutputMethod::Mamdani {
+                            self.link_hedges.extend_from_slice(&consequent.hedges);
+                        }
                         self.links.push(Link {
                             rule: rule_idx,
                             term: consequent.term.0 as u32,
                             implication: block.implication,
                             set,
+                            hedges: (hedges_start, self.link_hedges.len() as u32),
                         });
                     }
                     rule_idx += 1;
@@ -167,6 +177,11 @@ impl Compiler {
                         .map(|t| match &t.set {
                             OutputSet::Constant(c) => Consequent::Constant(*c),
                             OutputSet::Linear(l) => Consequent::Linear(l.clone()),
+                            OutputSet::Formula(f) => {
+                                max_formula_stack = max_formula_stack.max(f.max_stack());
+                                formulas_read_outputs |= f.reads_outputs();
+                                Consequent::Formula(f.clone())
+                            }
                             OutputSet::Set(_) => {
                                 unreachable!("method() classified the output as Sugeno")
                             }
@@ -199,7 +214,9 @@ impl Compiler {
                                         .map(|&point| {
                                             let link =
                                                 self.links[links.start as usize + point as usize];
-                                            let c = consequents[link.term as usize].eval(&[]);
+                                            let c = consequents[link.term as usize]
+                                                .constant()
+                                                .expect("orders are built for constants only");
                                             (link.rule, if upper { c.upper } else { c.lower })
                                         })
                                         .unzip()
@@ -278,6 +295,9 @@ impl Compiler {
             max_stack,
             outputs,
             links: self.links,
+            link_hedges: self.link_hedges,
+            max_formula_stack,
+            formulas_read_outputs,
             set_lo: self.set_lo,
             set_hi: self.set_hi,
             grids: self.grids,
@@ -347,11 +367,11 @@ impl Compiler {
         links: Range<u32>,
     ) -> (Range<u32>, Range<u32>) {
         let point_c: Vec<Interval> = if grouped {
-            consequents.iter().map(|c| c.eval(&[])).collect()
+            consequents.iter().map(constant_of).collect()
         } else {
             self.links[links.start as usize..links.end as usize]
                 .iter()
-                .map(|link| consequents[link.term as usize].eval(&[]))
+                .map(|link| constant_of(&consequents[link.term as usize]))
                 .collect()
         };
         let mut left: Vec<u32> = (0..point_c.len() as u32).collect();
@@ -372,6 +392,12 @@ impl Compiler {
         self.orders.extend(right);
         (start..mid, mid..self.orders.len() as u32)
     }
+}
+
+fn constant_of(consequent: &Consequent) -> Interval {
+    consequent
+        .constant()
+        .expect("centre-of-sets orders are built for constant consequents only")
 }
 
 /// A hedge on an interval grade: decreasing hedges swap the ends.

@@ -90,14 +90,15 @@ impl Plan {
                 ..
             } => match self.kind {
                 SystemType::Type1 => {
-                    let x = &scratch.x;
-                    weighted(
+                    let (x, outputs, stack) =
+                        (&scratch.x, &scratch.previous, &mut scratch.formula_stack);
+                    self.weighted(
                         links,
                         *grouping,
                         *weighted_sum,
                         scratch.w_hi.as_slice(),
                         &mut scratch.group_hi,
-                        |term| consequents[term].eval(x).lower,
+                        |term, degree| consequents[term].value(x, outputs, degree, stack).lower,
                     )
                 }
                 SystemType::Interval2 => self.center_of_sets(
@@ -116,34 +117,67 @@ impl Plan {
             } => {
                 // The inverse at the strength: each rule's crisp conclusion (fuzzylite's
                 // `Term::tsukamoto`). With grouping, one strength per term.
-                let (min, max) = (output.min, output.max);
-                let mut sum_w = 0.0;
-                let mut sum_wz = 0.0;
-                if let Some(s) = grouping {
-                    let groups = &mut scratch.group_hi[..sets.len()];
-                    groups.fill(s.identity());
-                    for link in links {
-                        let g = &mut groups[link.term as usize];
-                        *g = s.apply(*g, scratch.w_hi[link.rule as usize]);
-                    }
-                    for (term, &w) in groups.iter().enumerate() {
-                        if w > 0.0 {
-                            sum_w += w;
-                            sum_wz += w * sets[term].tsukamoto(w, min, max);
-                        }
-                    }
-                } else {
-                    for link in links {
-                        let w = scratch.w_hi[link.rule as usize];
-                        if w > 0.0 {
-                            sum_w += w;
-                            sum_wz += w * sets[link.term as usize].tsukamoto(w, min, max);
-                        }
-                    }
-                }
-                finish_weighted(sum_w, sum_wz, *weighted_sum)
+                self.weighted(
+                    links,
+                    *grouping,
+                    *weighted_sum,
+                    scratch.w_hi.as_slice(),
+                    &mut scratch.group_hi,
+                    |term, w| sets[term].tsukamoto(w),
+                )
             }
         }
+    }
+
+    /// Type-1 weighted average or sum over links of `value(term, strength)`, optionally
+    /// grouping strengths by term. Links whose rule did not fire are skipped; the others'
+    /// strengths are hedged first (see [`Consequent`](crate::Consequent)'s hedges).
+    #[inline]
+    fn weighted(
+        &self,
+        links: &[Link],
+        grouping: Option<SNorm>,
+        weighted_sum: bool,
+        w: &[f64],
+        groups: &mut [f64],
+        mut value: impl FnMut(usize, f64) -> f64,
+    ) -> Reduced {
+        let mut sum_w = 0.0;
+        let mut sum_wz = 0.0;
+        if let Some(s) = grouping {
+            let n_terms = groups.len();
+            groups.fill(s.identity());
+            for link in links {
+                let g = &mut groups[link.term as usize];
+                let w = w[link.rule as usize];
+                // An unfired rule leaves the group as it is (S(g, 0) = g), hedged or not.
+                if link.is_hedged() {
+                    if w > 0.0 {
+                        *g = s.apply(*g, self.hedged(link, w));
+                    }
+                } else {
+                    *g = s.apply(*g, w);
+                }
+            }
+            for (term, &g) in groups.iter().enumerate().take(n_terms) {
+                if g > 0.0 {
+                    sum_w += g;
+                    sum_wz += g * value(term, g);
+                }
+            }
+        } else {
+            for link in links {
+                let mut g = w[link.rule as usize];
+                if g > 0.0 {
+                    if link.is_hedged() {
+                        g = self.hedged(link, g);
+                    }
+                    sum_w += g;
+                    sum_wz += g * value(link.term as usize, g);
+                }
+            }
+        }
+        finish_weighted(sum_w, sum_wz, weighted_sum)
     }
 
     /// Centre-of-sets type reduction of an IT2 Sugeno output.
@@ -164,13 +198,17 @@ impl Plan {
             scratch.group_hi[..n].fill(s.identity());
             for link in links {
                 let term = link.term as usize;
-                scratch.group_lo[term] =
-                    s.apply(scratch.group_lo[term], scratch.w_lo[link.rule as usize]);
-                scratch.group_hi[term] =
-                    s.apply(scratch.group_hi[term], scratch.w_hi[link.rule as usize]);
+                let w = self.link_strength(link, scratch);
+                scratch.group_lo[term] = s.apply(scratch.group_lo[term], w.lower);
+                scratch.group_hi[term] = s.apply(scratch.group_hi[term], w.upper);
             }
             for term in 0..n {
-                let c = consequents[term].eval(&scratch.x);
+                let c = consequents[term].value(
+                    &scratch.x,
+                    &scratch.previous,
+                    f64::NAN,
+                    &mut scratch.formula_stack,
+                );
                 scratch.c_lo[term] = c.lower;
                 scratch.c_hi[term] = c.upper;
                 scratch.agg_lo[term] = scratch.group_lo[term];
@@ -179,11 +217,18 @@ impl Plan {
             n
         } else {
             for (point, link) in links.iter().enumerate() {
-                let c = consequents[link.term as usize].eval(&scratch.x);
+                // IT2 formulas never read the degree (checked when built).
+                let c = consequents[link.term as usize].value(
+                    &scratch.x,
+                    &scratch.previous,
+                    f64::NAN,
+                    &mut scratch.formula_stack,
+                );
                 scratch.c_lo[point] = c.lower;
                 scratch.c_hi[point] = c.upper;
-                scratch.agg_lo[point] = scratch.w_lo[link.rule as usize];
-                scratch.agg_hi[point] = scratch.w_hi[link.rule as usize];
+                let w = self.link_strength(link, scratch);
+                scratch.agg_lo[point] = w.lower;
+                scratch.agg_hi[point] = w.upper;
             }
             links.len()
         };
@@ -261,6 +306,23 @@ pub(super) fn full_switches(
     reduced
 }
 
+impl Plan {
+    /// A link's interval strength after its hedges; a rule that did not fire keeps its
+    /// strength (hedges such as `not` would otherwise fire it).
+    #[inline]
+    fn link_strength(&self, link: &Link, scratch: &Scratch) -> Interval {
+        let w = Interval::new(
+            scratch.w_lo[link.rule as usize],
+            scratch.w_hi[link.rule as usize],
+        );
+        if link.is_hedged() && w.upper > 0.0 {
+            self.hedged_interval(link, w)
+        } else {
+            w
+        }
+    }
+}
+
 /// `agg = S(agg, I(w, set))` pointwise. The usual max-min and max-product pairs are
 /// spelled out (with `norm.rs`'s NaN rules) so that the loop over the grid vectorizes.
 #[inline]
@@ -300,43 +362,6 @@ fn aggregate(aggregation: SNorm, implication: TNorm, w: f64, set: &[f64], agg: &
             }
         }
     }
-}
-
-/// Type-1 weighted average or sum over links, optionally grouping strengths by term.
-#[inline]
-fn weighted(
-    links: &[Link],
-    grouping: Option<SNorm>,
-    weighted_sum: bool,
-    w: &[f64],
-    groups: &mut [f64],
-    mut value_of_term: impl FnMut(usize) -> f64,
-) -> Reduced {
-    let mut sum_w = 0.0;
-    let mut sum_wz = 0.0;
-    if let Some(s) = grouping {
-        let n_terms = groups.len();
-        groups.fill(s.identity());
-        for link in links {
-            let g = &mut groups[link.term as usize];
-            *g = s.apply(*g, w[link.rule as usize]);
-        }
-        for (term, &g) in groups.iter().enumerate().take(n_terms) {
-            if g > 0.0 {
-                sum_w += g;
-                sum_wz += g * value_of_term(term);
-            }
-        }
-    } else {
-        for link in links {
-            let g = w[link.rule as usize];
-            if g > 0.0 {
-                sum_w += g;
-                sum_wz += g * value_of_term(link.term as usize);
-            }
-        }
-    }
-    finish_weighted(sum_w, sum_wz, weighted_sum)
 }
 
 #[inline]

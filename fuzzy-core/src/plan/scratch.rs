@@ -51,6 +51,8 @@ pub struct Scratch {
     pub(crate) recording: bool,
     /// Odometer over the active terms of a grid's inputs.
     pub(crate) odometer: Vec<u32>,
+    /// Stack of formula consequents.
+    pub(crate) formula_stack: Vec<f64>,
 }
 
 impl Scratch {
@@ -101,6 +103,7 @@ impl Scratch {
             active_count: vec![0; plan.inputs.len()],
             odometer: vec![0; plan.inputs.len()],
             recording: false,
+            formula_stack: vec![0.0; plan.max_formula_stack.max(1)],
         }
     }
 

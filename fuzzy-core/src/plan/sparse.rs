@@ -184,13 +184,25 @@ impl Plan {
                 let mut sum_w = 0.0;
                 let mut sum_wz = 0.0;
                 for &rule_idx in &scratch.active_rules[..scratch.n_active] {
-                    let g = scratch.w_hi[rule_idx as usize];
-                    if g > 0.0 {
+                    let w = scratch.w_hi[rule_idx as usize];
+                    if w > 0.0 {
                         for link in &links[by_rule[rule_idx as usize] as usize
                             ..by_rule[rule_idx as usize + 1] as usize]
                         {
+                            let g = if link.is_hedged() {
+                                self.hedged(link, w)
+                            } else {
+                                w
+                            };
                             sum_w += g;
-                            sum_wz += g * consequents[link.term as usize].eval(&scratch.x).lower;
+                            sum_wz += g * consequents[link.term as usize]
+                                .value(
+                                    &scratch.x,
+                                    &scratch.previous,
+                                    g,
+                                    &mut scratch.formula_stack,
+                                )
+                                .lower;
                         }
                     }
                 }

@@ -307,14 +307,15 @@ fn weighted_of(plan: &Plan, output: &OutputPlan) -> Option<WeightedTable> {
             .iter()
             .enumerate()
             .all(|(k, link)| link.rule as usize == k);
-    if plan.kind != SystemType::Type1 || !one_per_rule {
+    // Hedged strengths (conclusion hedges on Sugeno outputs) take the general path.
+    if plan.kind != SystemType::Type1 || !one_per_rule || links.iter().any(Link::is_hedged) {
         return None;
     }
     let value = links
         .iter()
         .map(|link| match consequents[link.term as usize] {
             Consequent::Constant(c) => Some(c.lower),
-            Consequent::Linear(_) => None,
+            Consequent::Linear(_) | Consequent::Formula(_) => None,
         })
         .collect::<Option<Vec<f64>>>()?;
     Some(WeightedTable {
@@ -377,6 +378,11 @@ fn cos_of(plan: &Plan, output: &OutputPlan) -> Option<CosTable> {
     };
     let n = plan.rules.len();
     if plan.kind != SystemType::Interval2 || cos.left_rule.len() != n || cos.right_rule.len() != n {
+        return None;
+    }
+    // Hedged strengths (conclusion hedges on Sugeno outputs) take the general path.
+    let links = &plan.links[output.links.start as usize..output.links.end as usize];
+    if links.iter().any(Link::is_hedged) {
         return None;
     }
     let ranks = |rules: &[u32], c: &[f64]| {

@@ -33,9 +33,12 @@
 // import error; boxing it would only complicate every caller.
 #![allow(clippy::result_large_err)]
 
+use std::cell::RefCell;
 use std::fmt::Write as _;
 
+use fuzzy_core::formula::Var;
 use fuzzy_core::it2::Lower;
+use fuzzy_core::Formula;
 use fuzzy_core::{
     Activation, Antecedent, Consequent, Defuzzifier, Hedge, Input, InputId, Integration, Interval,
     IntervalMf, Linear, Mf, NoFire, Output, OutputId, OutputMethod, OutputSet, Rule, RuleBlock,
@@ -45,6 +48,7 @@ use fuzzy_core::{
 use crate::ast::Span;
 use crate::diagnostics::{did_you_mean, Diagnostic};
 use crate::formats::{diag, lines, number, parse_number, ExportError, Line};
+use crate::formula::{parse_formula, Flavor};
 
 /// MATLAB's number of output sample points in evalfis.
 pub const MATLAB_RESOLUTION: usize = 101;
@@ -57,13 +61,28 @@ pub const MATLAB_DEFAULT_LAG: f64 = 0.2;
 /// # Errors
 /// A [`Diagnostic`] at the offending line and column.
 pub fn read(source: &str, file_name: &str) -> Result<System, Diagnostic> {
+    read_with_warnings(source, file_name).map(|(system, _)| system)
+}
+
+/// [`read`], with warnings about what was read otherwise than written: duplicate term
+/// names of a variable, renamed `NAME_2`, `NAME_3`, ... (rules refer to terms by index,
+/// so each keeps its own term).
+///
+/// # Errors
+/// As [`read`].
+pub fn read_with_warnings(
+    source: &str,
+    file_name: &str,
+) -> Result<(System, Vec<Diagnostic>), Diagnostic> {
     let ini = Ini::parse(source, file_name)?;
-    Reader {
+    let reader = Reader {
         ini: &ini,
         source,
         file_name,
-    }
-    .read()
+        warnings: RefCell::new(Vec::new()),
+    };
+    let system = reader.read()?;
+    Ok((system, reader.warnings.into_inner()))
 }
 
 /// Writes a system as `.fis`.
@@ -806,6 +825,8 @@ struct Reader<'r, 'a> {
     ini: &'r Ini<'a>,
     source: &'a str,
     file_name: &'a str,
+    /// Warnings so far (renamed duplicate terms).
+    warnings: RefCell<Vec<Diagnostic>>,
 }
 
 /// The system-wide settings of `[System]`.
@@ -908,28 +929,33 @@ impl<'a> Reader<'_, 'a> {
             let section = self.variable_section("Input", idx)?;
             let (name, range, mfs) = self.variable(section)?;
             let mut input = Input::new(name, range.0, range.1);
-            let mut seen: Vec<MfSpec<'_>> = Vec::new();
-            for entry in mfs {
-                let spec = ini.mf(&entry)?;
-                if let Some(first) = seen.iter().find(|s| s.name == spec.name) {
-                    return Err(self
-                        .err(
-                            spec.name_span,
-                            format!("duplicate term name '{}' in input '{name}'", spec.name),
-                        )
-                        .with_label(first.name_span, "first defined here"));
-                }
-                seen.push(spec);
-                let mf = self.input_mf(&spec, type2)?;
-                input = input.with_term(spec.name, mf);
+            let specs: Vec<MfSpec<'_>> = mfs
+                .iter()
+                .map(|e| ini.mf(e))
+                .collect::<Result<_, _>>()?;
+            let names = self.unique_names("input", name, &specs);
+            for (spec, term_name) in specs.iter().zip(names) {
+                let mf = self.input_mf(spec, type2)?;
+                input = input.with_term(term_name, mf);
             }
             system
                 .add_input(input)
                 .map_err(|e| self.err(section.header.span(), format!("input {idx}: {e}")))?;
         }
+        // Formulas read `x` (the degree, as in fuzzylite), the inputs and every output.
+        let input_names: Vec<String> =
+            system.inputs().iter().map(|i| i.name().to_owned()).collect();
+        let mut vars: Vec<(&str, Var)> = vec![("x", Var::Degree)];
+        for (i, input) in input_names.iter().enumerate() {
+            vars.push((input.as_str(), Var::Input(i)));
+        }
         for idx in 1..=n_outputs {
             let section = self.variable_section("Output", idx)?;
-            let output = self.output(section, &settings, n_inputs, type2)?;
+            vars.push((ini.string(ini.require(section, "Name")?)?, Var::Output(idx - 1)));
+        }
+        for idx in 1..=n_outputs {
+            let section = self.variable_section("Output", idx)?;
+            let output = self.output(section, &settings, n_inputs, type2, &vars)?;
             system
                 .add_output(output)
                 .map_err(|e| self.err(section.header.span(), format!("output {idx}: {e}")))?;
@@ -1119,21 +1145,16 @@ impl<'a> Reader<'_, 'a> {
         settings: &Settings,
         n_inputs: usize,
         type2: bool,
+        vars: &[(&str, Var)],
     ) -> Result<Output, Diagnostic> {
         let (name, (min, max), mfs) = self.variable(section)?;
         let specs: Vec<MfSpec<'_>> = mfs
             .iter()
             .map(|e| self.ini.mf(e))
             .collect::<Result<_, _>>()?;
-        if let Some(function) = specs.iter().find(|s| s.kind == "function") {
-            return Err(self.err(
-                function.kind_span,
-                format!("term '{}': function terms (formulas) are not supported: the engine has no formula terms", function.name),
-            ));
-        }
         let crisp = specs
             .iter()
-            .filter(|s| matches!(s.kind, "constant" | "linear"))
+            .filter(|s| matches!(s.kind, "constant" | "linear" | "function"))
             .count();
         let is_sugeno = match settings.kind {
             Kind::Sugeno => true,
@@ -1143,11 +1164,11 @@ impl<'a> Reader<'_, 'a> {
         if settings.kind == Kind::Sugeno && crisp != specs.len() {
             let bad = specs
                 .iter()
-                .find(|s| !matches!(s.kind, "constant" | "linear"))
+                .find(|s| !matches!(s.kind, "constant" | "linear" | "function"))
                 .expect("counted above");
             return Err(self.err(
                 bad.kind_span,
-                format!("Sugeno output '{name}' needs constant or linear terms"),
+                format!("Sugeno output '{name}' needs constant, linear or function terms"),
             ));
         }
         let mut output = if is_sugeno {
@@ -1173,8 +1194,22 @@ impl<'a> Reader<'_, 'a> {
         };
         output.no_fire = NoFire::MidRange;
         output.reducer = settings.reducer;
-        for spec in &specs {
+        let names = self.unique_names("output", name, &specs);
+        for (spec, term_name) in specs.iter().zip(names) {
             let set = match spec.kind {
+                "function" if is_sugeno => {
+                    let text = spec.params_text;
+                    let span = spec.params_span;
+                    let expr = parse_formula(text, vars).map_err(|e| {
+                        let at = Span::new(span.start + e.range.start, span.start + e.range.end);
+                        self.err(at, format!("term '{}': {}", spec.name, e.message))
+                            .with_hint_opt(e.hint)
+                    })?;
+                    OutputSet::Formula(
+                        Formula::new(expr)
+                            .map_err(|e| self.err(span, format!("term '{}': {e}", spec.name)))?,
+                    )
+                }
                 "constant" if is_sugeno => {
                     let (params, span) = self.ini.array(&spec.line, spec.params_text)?;
                     let [value] = params[..] else {
@@ -1218,9 +1253,43 @@ impl<'a> Reader<'_, 'a> {
                     }
                 }
             };
-            output = output.with_term(spec.name, set);
+            output = output.with_term(term_name, set);
         }
         Ok(output)
+    }
+
+    /// The names of a variable's terms, with later duplicates renamed `NAME_2`, `NAME_3`,
+    /// ... (each with a warning).
+    fn unique_names(&self, kind: &str, variable: &str, specs: &[MfSpec<'_>]) -> Vec<String> {
+        let mut names: Vec<String> = Vec::with_capacity(specs.len());
+        for spec in specs {
+            let mut name = spec.name.to_owned();
+            if names.contains(&name) {
+                let mut k = 2;
+                while names.contains(&format!("{}_{k}", spec.name))
+                    || specs.iter().any(|s| s.name == format!("{}_{k}", spec.name))
+                {
+                    k += 1;
+                }
+                name = format!("{}_{k}", spec.name);
+                let first = specs
+                    .iter()
+                    .find(|s| s.name == spec.name)
+                    .expect("a duplicate has a first");
+                self.warnings.borrow_mut().push(
+                    self.err(
+                        spec.name_span,
+                        format!(
+                            "{kind} '{variable}': duplicate term name '{}' renamed '{name}' (rules refer to terms by index)",
+                            spec.name
+                        ),
+                    )
+                    .with_label(first.name_span, "the first term of that name"),
+                );
+            }
+            names.push(name);
+        }
+        names
     }
 
     fn rules(&self, system: &System, settings: &Settings) -> Result<RuleBlock, Diagnostic> {
@@ -1656,6 +1725,15 @@ fn write_system(system: &System) -> Result<String, ExportError> {
                         .map(|&c| number(c))
                         .collect();
                     format!("'linear',[{}]", params.join(" "))
+                }
+                // fuzzylite's extension, as its `FisExporter` writes it.
+                OutputSet::Formula(formula) => {
+                    let text = crate::fll::formula_text(system, formula, Flavor::Fuzzylite)
+                        .map_err(|e| fail(format!("term '{}': {e}", term.name)))?;
+                    if text.contains([']', '\'', '\n']) {
+                        return Err(fail(format!("term '{}': the formula cannot be quoted", term.name)));
+                    }
+                    format!("'function',[{text}]")
                 }
             };
             let _ = writeln!(out, "MF{}={}:{}", k + 1, quoted("term", &term.name)?, text);

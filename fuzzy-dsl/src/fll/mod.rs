@@ -27,15 +27,36 @@
 //! activation is `General`, and the block's disjunction is the output's aggregation (a
 //! `disjunction: none` block takes it); other cases are refused with a diagnostic.
 //!
-//! Not supported, each with a diagnostic at the line: `Function` terms (the engine has
-//! no formula terms), hedges in conclusions (fuzzylite applies them to the activation
-//! degree, the engine to the output set, so either choice would give other numbers than
-//! fuzzylite), disabled variables, and hedges other than `not` on inlined propositions.
+//! `Function` terms of output variables become linear terms when the formula is linear in
+//! the inputs, else [`OutputSet::Formula`] terms (see [`crate::formula`] for the syntax and
+//! [`fuzzy_core::formula`] for the semantics): `x` is the firing degree, as fuzzylite's
+//! `Function::membership(x)` receives it from `WeightedAverage`; input and output names
+//! read those variables (outputs as fuzzylite's `getValue`: this evaluation's value for
+//! outputs defined earlier, the previous one for the others).
+//!
+//! Hedges in conclusions of Sugeno and Tsukamoto outputs hedge the activation degree, as
+//! fuzzylite's `Consequent::modify` does, including its carrying of the hedges of a
+//! conclusion over to the later conclusions of the same rule (`then A is very a and B is
+//! b` hedges B's degree too; the importer writes that out in each consequent's hedges and
+//! the exporter folds it back).
+//!
+//! Duplicate term names in a variable (fuzzylite accepts them; MATLAB's `juggler` example
+//! has nine output terms called `out1mf`) are read with later duplicates renamed `NAME_2`,
+//! `NAME_3`, ..., each with a warning ([`read_with_warnings`]); rules naming `NAME` use the
+//! first term with it, as fuzzylite's `Variable::getTerm` does.
+//!
+//! Not supported, each with a diagnostic at the line: `Function` terms of input variables
+//! and of Mamdani outputs (membership functions of x; the engine's formulas are Sugeno
+//! consequents only), hedges in conclusions of Mamdani outputs (fuzzylite applies them to
+//! the activation degree, the engine to the output set, so either choice would give other
+//! numbers than fuzzylite), disabled variables, and hedges other than `not` on inlined
+//! propositions.
 
 // A `Diagnostic` is large, but errors are the cold path and the brief asks for one per
 // import error; boxing it would only complicate every caller.
 #![allow(clippy::result_large_err)]
 
+use std::cell::RefCell;
 use std::collections::HashMap;
 use std::fmt::Write as _;
 
@@ -46,8 +67,12 @@ use fuzzy_core::{
     Shape, System, SystemType, TNorm, TermId,
 };
 
+use fuzzy_core::formula::Var;
+use fuzzy_core::{Formula as CoreFormula, OutputMethod};
+
 use crate::ast::Span;
 use crate::diagnostics::{did_you_mean, Diagnostic};
+use crate::formula::{parse_formula, print_formula, Flavor};
 use crate::formats::{diag, lines, number, parse_number, words, ExportError, Line};
 
 /// fuzzylite's tolerance in comparisons (`fuzzylite::macheps`).
@@ -74,7 +99,25 @@ pub const DEFAULT_RESOLUTION: usize = 100;
 /// A [`Diagnostic`] at the offending line and column: syntax, unknown names, invalid
 /// parameters, and the unsupported features listed in the module docs.
 pub fn read(source: &str, file_name: &str) -> Result<System, Diagnostic> {
-    Reader { source, file_name }.read()
+    read_with_warnings(source, file_name).map(|(system, _)| system)
+}
+
+/// [`read`], with warnings about what was read otherwise than written: duplicate term
+/// names of a variable, renamed (see the module docs).
+///
+/// # Errors
+/// As [`read`].
+pub fn read_with_warnings(
+    source: &str,
+    file_name: &str,
+) -> Result<(System, Vec<Diagnostic>), Diagnostic> {
+    let reader = Reader {
+        source,
+        file_name,
+        warnings: RefCell::new(Vec::new()),
+    };
+    let system = reader.read()?;
+    Ok((system, reader.warnings.into_inner()))
 }
 
 /// Writes a system as `.fll`.
@@ -94,6 +137,8 @@ pub fn write(system: &System) -> Result<String, ExportError> {
 struct Reader<'a> {
     source: &'a str,
     file_name: &'a str,
+    /// Warnings so far (renamed duplicate terms).
+    warnings: RefCell<Vec<Diagnostic>>,
 }
 
 /// A parsed term, before the system exists.
@@ -585,9 +630,10 @@ impl<'a> Reader<'a> {
             if def.lock_range {
                 input = input.with_out_of_range(OutOfRange::Clamp);
             }
-            for term in &def.terms {
+            let names = self.unique_names("input", def.name, &def.terms);
+            for (term, name) in def.terms.iter().zip(names) {
                 let mf = self.mf(term)?;
-                input = input.with_term(term.name, IntervalMf::from_type1(mf));
+                input = input.with_term(name, IntervalMf::from_type1(mf));
             }
             system
                 .add_input(input)
@@ -631,7 +677,11 @@ impl<'a> Reader<'a> {
                 (false, true) => NoFire::Nan,
                 (false, false) => NoFire::Value(def.default),
             };
-            for term in &def.terms {
+            let names = self.unique_names("output", def.name, &def.terms);
+            let mut formula_vars: Vec<(&str, Var)> = vec![("x", Var::Degree)];
+            formula_vars.extend(inputs.iter().enumerate().map(|(i, d)| (d.name, Var::Input(i))));
+            formula_vars.extend(outputs.iter().enumerate().map(|(i, d)| (d.name, Var::Output(i))));
+            for (term, name) in def.terms.iter().zip(names) {
                 let set = match term.kind {
                     "Constant" => {
                         let [(value, _)] = term.params[..] else {
@@ -663,20 +713,22 @@ impl<'a> Reader<'a> {
                         let (formula, formula_span) =
                             term.formula.expect("Function terms keep their formula");
                         let names: Vec<&str> = inputs.iter().map(|i| i.name).collect();
-                        let linear = linear_formula(formula, &names).map_err(|why| {
-                            self.err(
+                        // Linear in the inputs: a linear term, the fast path. fuzzylite's
+                        // `x` (the degree) is never an input here, so such formulas are not
+                        // linear.
+                        match linear_formula(formula, &names) {
+                            Ok(linear) if !names.contains(&"x") => OutputSet::Linear(linear),
+                            _ => OutputSet::Formula(self.formula(
+                                term.name,
+                                formula,
                                 formula_span,
-                                format!(
-                                    "term '{}': Function terms are supported only when linear in the inputs (the engine has no formula terms): {why}",
-                                    term.name
-                                ),
-                            )
-                        })?;
-                        OutputSet::Linear(linear)
+                                &formula_vars,
+                            )?),
+                        }
                     }
                     _ => OutputSet::Set(IntervalMf::from_type1(self.mf(term)?)),
                 };
-                output = output.with_term(term.name, set);
+                output = output.with_term(name, set);
             }
             system
                 .add_output(output)
@@ -693,6 +745,57 @@ impl<'a> Reader<'a> {
                 .map_err(|e| self.err(first_line, format!("rule block '{}': {e}", block.name)))?;
         }
         Ok(system)
+    }
+
+    /// The names of a variable's terms, with later duplicates renamed `NAME_2`, `NAME_3`,
+    /// ... (each with a warning): fuzzylite accepts duplicates and resolves a name in rules
+    /// to the first term with it (`Variable::getTerm`), which the renaming keeps.
+    fn unique_names(&self, kind: &str, variable: &str, terms: &[TermDef<'a>]) -> Vec<String> {
+        let mut names: Vec<String> = Vec::with_capacity(terms.len());
+        for term in terms {
+            let mut name = term.name.to_owned();
+            if names.contains(&name) {
+                let mut k = 2;
+                while names.contains(&format!("{}_{k}", term.name))
+                    || terms.iter().any(|t| t.name == format!("{}_{k}", term.name))
+                {
+                    k += 1;
+                }
+                name = format!("{}_{k}", term.name);
+                let first = terms
+                    .iter()
+                    .find(|t| t.name == term.name)
+                    .expect("a duplicate has a first");
+                self.warnings.borrow_mut().push(
+                    self.err(
+                        term.span,
+                        format!(
+                            "{kind} '{variable}': duplicate term name '{}' renamed '{name}'; rules naming '{}' use the first (as fuzzylite does)",
+                            term.name, term.name
+                        ),
+                    )
+                    .with_label(first.span, "the first term of that name"),
+                );
+            }
+            names.push(name);
+        }
+        names
+    }
+
+    /// A `Function` term's formula, over `x` (the degree), the inputs and the outputs.
+    fn formula(
+        &self,
+        term: &str,
+        text: &str,
+        span: Span,
+        vars: &[(&str, Var)],
+    ) -> Result<CoreFormula, Diagnostic> {
+        let expr = parse_formula(text, vars).map_err(|e| {
+            let at = Span::new(span.start + e.range.start, span.start + e.range.end);
+            self.err(at, format!("term '{term}': {}", e.message))
+                .with_hint_opt(e.hint)
+        })?;
+        CoreFormula::new(expr).map_err(|e| self.err(span, format!("term '{term}': {e}")))
     }
 
     /// A membership function from a term definition (fuzzylite's parameter order).
@@ -1140,6 +1243,7 @@ impl<'a> RuleParser<'_, 'a> {
 
     fn consequents(&mut self) -> Result<Vec<Consequent>, Diagnostic> {
         let mut out = Vec::new();
+        let mut carried: Vec<Hedge> = Vec::new();
         loop {
             let Some(&(name, name_span)) = self.tokens.get(self.pos) else {
                 return Err(self.err(self.here(), "expected a conclusion 'OUTPUT is TERM'"));
@@ -1147,13 +1251,13 @@ impl<'a> RuleParser<'_, 'a> {
             self.pos += 1;
             self.expect("is")?;
             let hedge_start = self.here();
-            let hedges = self.hedges()?;
-            if !hedges.is_empty() {
-                return Err(self.err(
-                    hedge_start,
-                    "hedges in conclusions are not supported: fuzzylite applies them to the activation degree, the engine to the output set",
-                ));
-            }
+            let own = self.hedges()?;
+            // fuzzylite's `Consequent::modify` hedges the activation degree in place, so
+            // the hedges of a conclusion also apply to every later one of the rule: the
+            // degree of conclusion k is own_k(... own_1(w)), written own_k ++ ... ++ own_1.
+            let mut hedges = own.clone();
+            hedges.extend_from_slice(&carried);
+            carried.clone_from(&hedges);
             let Some(&(term, term_span)) = self.tokens.get(self.pos) else {
                 return Err(self.err(self.here(), "expected a term"));
             };
@@ -1180,7 +1284,22 @@ impl<'a> RuleParser<'_, 'a> {
                     variable.terms().iter().map(|t| t.name.as_str()),
                 ))
             })?;
-            out.push(Consequent::new(output, term_id));
+            if !hedges.is_empty() && variable.method() == Ok(OutputMethod::Mamdani) {
+                let why = if own.is_empty() {
+                    "a hedge of an earlier conclusion of this rule carries over to this one in fuzzylite"
+                } else {
+                    "hedges on conclusions of Mamdani outputs are not supported"
+                };
+                return Err(self.err(
+                    if own.is_empty() { name_span } else { hedge_start },
+                    format!("{why}: fuzzylite applies them to the activation degree, the engine to the output set"),
+                ));
+            }
+            out.push(Consequent {
+                output,
+                term: term_id,
+                hedges,
+            });
             if self.peek() == Some("and") {
                 self.pos += 1;
                 continue;
@@ -1673,6 +1792,38 @@ struct Writer {
     out: String,
 }
 
+/// A formula as fuzzylite or the rule language writes it; `x` is the firing degree, so a
+/// variable called `x` cannot be read.
+pub(crate) fn formula_text(
+    system: &System,
+    formula: &CoreFormula,
+    flavor: Flavor,
+) -> Result<String, String> {
+    let name_of = |var: Var| -> Option<String> {
+        match var {
+            Var::Input(i) => system.inputs().get(i).map(|v| v.name().to_owned()),
+            Var::Output(i) => system.outputs().get(i).map(|v| v.name().to_owned()),
+            Var::Degree => Some("x".to_owned()),
+        }
+    };
+    let mut bad = None;
+    formula.expr().for_each_var(&mut |var| {
+        if var != Var::Degree && name_of(var).as_deref().is_none_or(|n| n == "x") {
+            bad = Some(var);
+        }
+    });
+    if let Some(var) = bad {
+        return Err(format!(
+            "the formula reads {var:?}, which has no name other than 'x' (the firing degree in formulas)"
+        ));
+    }
+    Ok(print_formula(
+        formula.expr(),
+        &|var| name_of(var).unwrap_or_default(),
+        flavor,
+    ))
+}
+
 fn fail(message: impl Into<String>) -> ExportError {
     ExportError::new("fll", message)
 }
@@ -1856,6 +2007,11 @@ impl Writer {
                     }
                     line
                 }
+                OutputSet::Formula(formula) => {
+                    let text = formula_text(system, formula, Flavor::Fuzzylite)
+                        .map_err(|e| fail(format!("term '{}': {e}", term.name)))?;
+                    format!("{} Function {text}", term.name)
+                }
             };
             let _ = writeln!(self.out, "  term: {line}");
         }
@@ -1902,24 +2058,38 @@ impl Writer {
                 ))
             })?;
             text.push_str(" then ");
+            // fuzzylite carries each conclusion's hedges over to the later ones (see the
+            // reader), so conclusion k is written with the hedges it adds to the carried
+            // ones; Mamdani conclusions take none (fuzzylite would hedge their degree).
+            let mut carried: &[Hedge] = &[];
             for (idx, c) in rule.consequents.iter().enumerate() {
-                if !c.hedges.is_empty() {
+                let output = &system.outputs()[c.output.0];
+                let mamdani = output.method() == Ok(OutputMethod::Mamdani);
+                let own = c
+                    .hedges
+                    .strip_suffix(carried)
+                    .filter(|_| !(mamdani && !c.hedges.is_empty()));
+                let Some(own) = own else {
                     return Err(fail(format!(
-                        "rule {} of block '{}': fuzzylite applies conclusion hedges to the activation degree, not the set",
+                        "rule {} of block '{}': {}",
                         rule_idx + 1,
-                        block.name
+                        block.name,
+                        if mamdani {
+                            "fuzzylite applies conclusion hedges to the activation degree, not the set"
+                        } else {
+                            "fuzzylite carries the hedges of a conclusion over to the later ones of its rule, which these hedges do not follow"
+                        }
                     )));
-                }
+                };
+                carried = &c.hedges;
                 if idx > 0 {
                     text.push_str(" and ");
                 }
-                let output = &system.outputs()[c.output.0];
-                let _ = write!(
-                    text,
-                    "{} is {}",
-                    output.name(),
-                    output.terms()[c.term.0].name
-                );
+                let _ = write!(text, "{} is ", output.name());
+                for hedge in own {
+                    let _ = write!(text, "{} ", hedge_name(*hedge));
+                }
+                text.push_str(&output.terms()[c.term.0].name);
             }
             if rule.weight != 1.0 {
                 let _ = write!(text, " with {}", number(rule.weight));

@@ -664,6 +664,12 @@ fn write_system(system: &System) -> Result<String, ExportError> {
                 OutputSet::Set(mf) => {
                     write_pair(&mut out, k + 1, &q("term", &term.name)?, &term.name, mf)?
                 }
+                OutputSet::Formula(_) => {
+                    return Err(fail(format!(
+                        "term '{}': the toolbox has no formula consequents",
+                        term.name
+                    )))
+                }
             }
         }
     }
