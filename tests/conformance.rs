@@ -3,7 +3,7 @@
 //! the outputs fuzzylite recorded, at 1e-6.
 //!
 //! `.fll` files are evaluated with fuzzylite's semantics and their stated resolution, so
-//! they must match; the four that do not use what the engine lacks (see `FLL`). `.fis`
+//! they must match, and all 39 do. `.fis`
 //! files are evaluated as MATLAB would (101 points with both ends, mid-range when no rule
 //! fires, no 1e-6 activation threshold), so their differences from fuzzylite's numbers are
 //! a measurement, asserted as they are today.
@@ -23,11 +23,9 @@ enum Expected {
     Pass,
     /// Largest error (infinite when a NaN meets a number) and rows outside 1e-6.
     Off(f64, usize),
-    /// Refused at import with a message containing this text.
-    Unsupported(&'static str),
 }
 
-use Expected::{Off, Pass, Unsupported};
+use Expected::{Off, Pass};
 
 /// `.fll`: every file passes but those using what the engine lacks.
 const FLL: &[(&str, Expected)] = &[
@@ -51,20 +49,14 @@ const FLL: &[(&str, Expected)] = &[
     ("mamdani/octave/mamdani_tip_calculator.fll", Pass),
     ("takagi-sugeno/ObstacleAvoidance.fll", Pass),
     ("takagi-sugeno/SimpleDimmer.fll", Pass),
-    // FIXME(engine): Function terms (formulas over inputs and other outputs).
-    (
-        "takagi-sugeno/approximation.fll",
-        Unsupported("Function terms are supported only when linear in the inputs"),
-    ),
+    // Function terms: formulas over the input and earlier outputs (`fabs(outputFx-trueFx)`).
+    ("takagi-sugeno/approximation.fll", Pass),
     ("takagi-sugeno/matlab/fpeaks.fll", Pass),
     ("takagi-sugeno/matlab/invkine1.fll", Pass),
     ("takagi-sugeno/matlab/invkine2.fll", Pass),
-    // Refused on purpose: every output term is named 'out1mf'. Rules in .fll name their
-    // terms and fuzzylite takes the first of equal names, so the names are ambiguous.
-    (
-        "takagi-sugeno/matlab/juggler.fll",
-        Unsupported("duplicate term name 'out1mf'"),
-    ),
+    // Every output term is named 'out1mf': later ones are renamed (with a warning) and
+    // rules bind to the first, as fuzzylite's `getTerm` does.
+    ("takagi-sugeno/matlab/juggler.fll", Pass),
     ("takagi-sugeno/matlab/membrn1.fll", Pass),
     ("takagi-sugeno/matlab/membrn2.fll", Pass),
     ("takagi-sugeno/matlab/slbb.fll", Pass),
@@ -78,14 +70,12 @@ const FLL: &[(&str, Expected)] = &[
     ("takagi-sugeno/octave/cubic_approximator.fll", Pass),
     ("takagi-sugeno/octave/heart_disease_risk.fll", Pass),
     ("takagi-sugeno/octave/linear_tip_calculator.fll", Pass),
-    // FIXME(engine): hedges on Takagi-Sugeno conclusions (fuzzylite hedges the degree).
-    (
-        "takagi-sugeno/octave/sugeno_tip_calculator.fll",
-        Unsupported("hedges in conclusions are not supported"),
-    ),
-    // FIXME(engine): fuzzylite's Sigmoid::tsukamoto gives ±inf where the inverse is
-    // infinite (grade 0 or 1); the engine gives the range end. The 4 such rows differ.
-    ("tsukamoto/tsukamoto.fll", Off(f64::INFINITY, 4)),
+    // Hedges on Takagi-Sugeno conclusions hedge the degree (carried over to the later
+    // conclusions of the rule, as fuzzylite's `Consequent::modify` does).
+    ("takagi-sugeno/octave/sugeno_tip_calculator.fll", Pass),
+    // fuzzylite 8's Sigmoid::tsukamoto gives ±inf where a rule fires with degree 1 (the
+    // inverse is infinite there); so does the engine (4 rows are ±inf).
+    ("tsukamoto/tsukamoto.fll", Pass),
 ];
 
 /// `.fis` as MATLAB evaluates them: a measurement of MATLAB's semantics against
@@ -93,7 +83,8 @@ const FLL: &[(&str, Expected)] = &[
 /// resolution, and mid-range instead of NaN where no rule fires. Sugeno: passes, except
 /// where fuzzylite drops rules below an activation of 1e-6 (invkine, tanksg, tippersg:
 /// the same figures as the `.fll` files evaluated without that threshold) and where no
-/// rule fires (SimpleDimmer: NaN in fuzzylite, mid-range in MATLAB).
+/// rule fires (SimpleDimmer and approximation: NaN in fuzzylite, mid-range in MATLAB;
+/// sugeno_tip_calculator: both).
 const FIS: &[(&str, Expected)] = &[
     ("hybrid/ObstacleAvoidance.fis", Off(3.350e-3, 1024)),
     ("hybrid/tipper.fis", Off(1.012e-2, 1023)),
@@ -120,17 +111,12 @@ const FIS: &[(&str, Expected)] = &[
     ),
     ("takagi-sugeno/ObstacleAvoidance.fis", Pass),
     ("takagi-sugeno/SimpleDimmer.fis", Off(f64::INFINITY, 2)),
-    (
-        "takagi-sugeno/approximation.fis",
-        Unsupported("function terms (formulas) are not supported"),
-    ),
+    ("takagi-sugeno/approximation.fis", Off(f64::INFINITY, 2)),
     ("takagi-sugeno/matlab/fpeaks.fis", Pass),
     ("takagi-sugeno/matlab/invkine1.fis", Off(1.583e-3, 974)),
     ("takagi-sugeno/matlab/invkine2.fis", Off(2.009e-3, 921)),
-    (
-        "takagi-sugeno/matlab/juggler.fis",
-        Unsupported("duplicate term name 'out1mf'"),
-    ),
+    // Rules refer to terms by index; the file names term 1 in every rule.
+    ("takagi-sugeno/matlab/juggler.fis", Pass),
     ("takagi-sugeno/matlab/membrn1.fis", Pass),
     ("takagi-sugeno/matlab/membrn2.fis", Pass),
     ("takagi-sugeno/matlab/slbb.fis", Pass),
@@ -146,9 +132,9 @@ const FIS: &[(&str, Expected)] = &[
     ("takagi-sugeno/octave/linear_tip_calculator.fis", Pass),
     (
         "takagi-sugeno/octave/sugeno_tip_calculator.fis",
-        Unsupported("hedges on the conclusion"),
+        Off(4.600e-6, 6),
     ),
-    ("tsukamoto/tsukamoto.fis", Off(f64::INFINITY, 4)),
+    ("tsukamoto/tsukamoto.fis", Pass),
 ];
 
 fn check(report: &Report, table: &[(&str, Expected)], ext: &str) {
@@ -180,9 +166,6 @@ fn check(report: &Report, table: &[(&str, Expected)], ext: &str) {
                         (file.max_error - max_error).abs() <= 1e-3 * max_error
                     }
             }
-            Unsupported(text) => {
-                !file.passed && file.error.as_deref().is_some_and(|e| e.contains(text))
-            }
         };
         if !ok {
             problems.push(format!("{suffix}: expected {expected:?}, got {file}"));
@@ -196,7 +179,7 @@ fn every_fll_matches_fuzzylite_or_is_a_listed_engine_gap() {
     let report = run(&corpus());
     check(&report, FLL, "fll");
     let passed = FLL.iter().filter(|(_, e)| matches!(e, Pass)).count();
-    assert_eq!(passed, 35);
+    assert_eq!(passed, 39);
 }
 
 #[test]

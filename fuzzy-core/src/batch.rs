@@ -398,7 +398,11 @@ impl Plan {
                 for (x, column) in scratch.point_in.iter_mut().zip(inputs) {
                     *x = column[start + l];
                 }
-                self.eval(&scratch.point_in, &mut scratch.scalar, &mut scratch.point_out);
+                self.eval(
+                    &scratch.point_in,
+                    &mut scratch.scalar,
+                    &mut scratch.point_out,
+                );
                 for (y, &v) in scratch.y.iter_mut().zip(&scratch.point_out) {
                     y[l] = v;
                 }

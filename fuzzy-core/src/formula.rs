@@ -663,21 +663,47 @@ mod tests {
         let sinc = bin(BinaryOp::Div, call(Function::Sin, vec![var(0)]), var(0));
         assert_eq!(eval(sinc.clone(), &[1.0]), 1f64.sin());
         assert!(eval(sinc, &[0.0]).is_nan()); // 0/0, IEEE
-        assert_eq!(eval(bin(BinaryOp::Div, num(1.0), num(0.0)), &[]), f64::INFINITY);
-        assert_eq!(eval(bin(BinaryOp::Div, num(-1.0), num(0.0)), &[]), f64::NEG_INFINITY);
+        assert_eq!(
+            eval(bin(BinaryOp::Div, num(1.0), num(0.0)), &[]),
+            f64::INFINITY
+        );
+        assert_eq!(
+            eval(bin(BinaryOp::Div, num(-1.0), num(0.0)), &[]),
+            f64::NEG_INFINITY
+        );
         // 2 - 3 - 4 is left-associative; 2^3^2 = 2^9 right-associative by construction.
-        let e = bin(BinaryOp::Sub, bin(BinaryOp::Sub, num(2.0), num(3.0)), num(4.0));
+        let e = bin(
+            BinaryOp::Sub,
+            bin(BinaryOp::Sub, num(2.0), num(3.0)),
+            num(4.0),
+        );
         assert_eq!(eval(e, &[]), -5.0);
-        let e = bin(BinaryOp::Pow, num(2.0), bin(BinaryOp::Pow, num(3.0), num(2.0)));
+        let e = bin(
+            BinaryOp::Pow,
+            num(2.0),
+            bin(BinaryOp::Pow, num(3.0), num(2.0)),
+        );
         assert_eq!(eval(e, &[]), 512.0);
         assert_eq!(eval(bin(BinaryOp::Rem, num(-7.0), num(3.0)), &[]), -1.0);
-        assert_eq!(eval(call(Function::Fmod, vec![num(7.5), num(2.0)]), &[]), 1.5);
+        assert_eq!(
+            eval(call(Function::Fmod, vec![num(7.5), num(2.0)]), &[]),
+            1.5
+        );
         assert_eq!(eval(call(Function::Round, vec![num(-2.5)]), &[]), -3.0);
         assert_eq!(eval(call(Function::Round, vec![num(2.5)]), &[]), 3.0);
-        assert_eq!(eval(call(Function::Min, vec![var(0), num(2.0)]), &[f64::NAN]), 2.0);
-        assert_eq!(eval(call(Function::Max, vec![num(1.0), num(2.0)]), &[]), 2.0);
+        assert_eq!(
+            eval(call(Function::Min, vec![var(0), num(2.0)]), &[f64::NAN]),
+            2.0
+        );
+        assert_eq!(
+            eval(call(Function::Max, vec![num(1.0), num(2.0)]), &[]),
+            2.0
+        );
         assert_eq!(eval(call(Function::Abs, vec![num(-3.0)]), &[]), 3.0);
-        assert_eq!(eval(Expr::Unary(UnaryOp::Neg, Box::new(var(0))), &[4.0]), -4.0);
+        assert_eq!(
+            eval(Expr::Unary(UnaryOp::Neg, Box::new(var(0))), &[4.0]),
+            -4.0
+        );
         assert!(eval(call(Function::Sqrt, vec![num(-1.0)]), &[]).is_nan());
     }
 
@@ -691,17 +717,37 @@ mod tests {
         assert_eq!(cmp(Function::Lt, 0.5, 1.0), 1.0);
         assert_eq!(cmp(Function::Le, 2.0, 1.0), 0.0);
         assert_eq!(cmp(Function::Neq, 2.0, 1.0), 1.0);
-        assert_eq!(eval(call(Function::Eq, vec![var(0), var(0)]), &[f64::NAN]), 1.0);
+        assert_eq!(
+            eval(call(Function::Eq, vec![var(0), var(0)]), &[f64::NAN]),
+            1.0
+        );
         assert_eq!(eval(bin(BinaryOp::And, num(1.0), num(1.0)), &[]), 1.0);
         assert_eq!(eval(bin(BinaryOp::And, num(1.0), num(0.5)), &[]), 0.0);
         assert_eq!(eval(bin(BinaryOp::Or, num(0.0), num(1.0)), &[]), 1.0);
-        assert_eq!(eval(Expr::Unary(UnaryOp::Not, Box::new(num(1.0))), &[]), 0.0);
-        assert_eq!(eval(Expr::Unary(UnaryOp::Not, Box::new(num(0.3))), &[]), 1.0);
+        assert_eq!(
+            eval(Expr::Unary(UnaryOp::Not, Box::new(num(1.0))), &[]),
+            0.0
+        );
+        assert_eq!(
+            eval(Expr::Unary(UnaryOp::Not, Box::new(num(0.3))), &[]),
+            1.0
+        );
     }
 
     #[test]
     fn every_function_matches_rust() {
-        let xs = [-2.5, -1.0, -0.3, 0.0, 0.4, 0.9, 1.0, 2.0, 7.25, f64::INFINITY];
+        let xs = [
+            -2.5,
+            -1.0,
+            -0.3,
+            0.0,
+            0.4,
+            0.9,
+            1.0,
+            2.0,
+            7.25,
+            f64::INFINITY,
+        ];
         for &x in &xs {
             for f in Function::ALL.iter().copied().filter(|f| f.arity() == 1) {
                 let expected = match f {
@@ -785,16 +831,27 @@ mod tests {
         let right = bin(
             BinaryOp::Add,
             num(1.0),
-            bin(BinaryOp::Add, num(2.0), bin(BinaryOp::Add, num(3.0), num(4.0))),
+            bin(
+                BinaryOp::Add,
+                num(2.0),
+                bin(BinaryOp::Add, num(3.0), num(4.0)),
+            ),
         );
         assert_eq!(Formula::new(right).unwrap().max_stack(), 4);
         let left = bin(
             BinaryOp::Add,
-            bin(BinaryOp::Add, bin(BinaryOp::Add, num(1.0), num(2.0)), num(3.0)),
+            bin(
+                BinaryOp::Add,
+                bin(BinaryOp::Add, num(1.0), num(2.0)),
+                num(3.0),
+            ),
             num(4.0),
         );
         assert_eq!(Formula::new(left).unwrap().max_stack(), 2);
-        let f = call(Function::Max, vec![num(1.0), bin(BinaryOp::Add, num(1.0), num(2.0))]);
+        let f = call(
+            Function::Max,
+            vec![num(1.0), bin(BinaryOp::Add, num(1.0), num(2.0))],
+        );
         assert_eq!(Formula::new(f).unwrap().max_stack(), 3);
     }
 }

@@ -571,9 +571,7 @@ impl Mf {
         let w = (grade / self.height).clamp(0.0, 1.0);
         match self.shape {
             Shape::Ramp { start, end } => start + (end - start) * w,
-            Shape::Sigmoid { inflection, slope } => {
-                inflection + math::ln(1.0 / w - 1.0) / -slope
-            }
+            Shape::Sigmoid { inflection, slope } => inflection + math::ln(1.0 / w - 1.0) / -slope,
             Shape::SShape { start, end } => {
                 if w <= 0.5 {
                     start + (end - start) * math::sqrt(0.5 * w)
@@ -1759,10 +1757,7 @@ mod tests {
         close(c.tsukamoto(0.5), 2.0);
         close(c.tsukamoto(1.0), 4.0);
         assert_eq!(c.tsukamoto(0.0), f64::NEG_INFINITY);
-        assert!(Mf::triangle(0.0, 1.0, 2.0)
-            .unwrap()
-            .tsukamoto(0.5)
-            .is_nan());
+        assert!(Mf::triangle(0.0, 1.0, 2.0).unwrap().tsukamoto(0.5).is_nan());
         assert!(s.tsukamoto(f64::NAN).is_nan());
         assert!(s.is_monotonic());
         assert!(!Mf::gaussian(0.0, 1.0).unwrap().is_monotonic());

@@ -105,7 +105,9 @@ fn tokenize(text: &str) -> Result<Vec<Token>, FormulaError> {
         let start = i;
         if c.is_ascii_whitespace() {
             i += 1;
-        } else if c.is_ascii_digit() || (c == b'.' && bytes.get(i + 1).is_some_and(u8::is_ascii_digit)) {
+        } else if c.is_ascii_digit()
+            || (c == b'.' && bytes.get(i + 1).is_some_and(u8::is_ascii_digit))
+        {
             while i < bytes.len() && (bytes[i].is_ascii_digit() || bytes[i] == b'.') {
                 i += 1;
             }
@@ -299,7 +301,11 @@ impl Parser<'_> {
         self.deeper()?;
         let exponent = self.negation()?;
         self.depth -= 1;
-        Ok(Expr::Binary(BinaryOp::Pow, Box::new(base), Box::new(exponent)))
+        Ok(Expr::Binary(
+            BinaryOp::Pow,
+            Box::new(base),
+            Box::new(exponent),
+        ))
     }
 
     /// `~operand`, `!operand` (binding tighter than `^`, as in fuzzylite), or an atom.
@@ -340,7 +346,9 @@ impl Parser<'_> {
                 self.expect(')')?;
                 Ok(inner)
             }
-            Some(Tok::Name(name)) if self.tokens.get(self.pos + 1).map(|t| &t.tok) == Some(&Tok::Punct('(')) => {
+            Some(Tok::Name(name))
+                if self.tokens.get(self.pos + 1).map(|t| &t.tok) == Some(&Tok::Punct('(')) =>
+            {
                 let Some(function) = Function::from_name(&name) else {
                     let names: Vec<&str> = Function::ALL.iter().map(|f| f.name()).collect();
                     return Err(FormulaError {
@@ -561,7 +569,10 @@ mod tests {
     fn errors_point_at_the_culprit() {
         let err = |text: &str| parse_formula(text, &VARS).unwrap_err();
         let e = err("sinn(inputX)");
-        assert_eq!((e.range.clone(), e.message.as_str()), (0..4, "unknown function 'sinn'"));
+        assert_eq!(
+            (e.range.clone(), e.message.as_str()),
+            (0..4, "unknown function 'sinn'")
+        );
         assert_eq!(e.hint.as_deref(), Some("did you mean 'sin'?"));
         let e = err("2 * inputY");
         assert_eq!(e.range, 4..10);
@@ -600,8 +611,11 @@ mod tests {
             ];
             prop_oneof![
                 (unary, inner.clone()).prop_map(|(op, a)| Expr::Unary(op, Box::new(a))),
-                (binary, inner.clone(), inner.clone())
-                    .prop_map(|(op, a, b)| Expr::Binary(op, Box::new(a), Box::new(b))),
+                (binary, inner.clone(), inner.clone()).prop_map(|(op, a, b)| Expr::Binary(
+                    op,
+                    Box::new(a),
+                    Box::new(b)
+                )),
                 (0..Function::ALL.len(), proptest::collection::vec(inner, 2)).prop_map(
                     |(k, mut args)| {
                         let f = Function::ALL[k];

@@ -521,7 +521,10 @@ impl Lowerer<'_> {
         }
         self.check_unique_variables(&inputs, &outputs);
         self.input_names = inputs.iter().map(|block| block.name.name.clone()).collect();
-        self.output_names = outputs.iter().map(|block| block.name.name.clone()).collect();
+        self.output_names = outputs
+            .iter()
+            .map(|block| block.name.name.clone())
+            .collect();
         let n_errors = self.errors.len();
         // A variable with a reported problem is not added: the engine would only report
         // it again, less precisely.
@@ -726,8 +729,18 @@ impl Lowerer<'_> {
     /// degree) when no variable is called `x`; then the constants `pi` and `e`.
     fn formula(&mut self, text: &str, span: Span, kind: SystemType) -> Option<OutputSet> {
         let mut vars: Vec<(&str, Var)> = Vec::new();
-        vars.extend(self.input_names.iter().enumerate().map(|(i, n)| (n.as_str(), Var::Input(i))));
-        vars.extend(self.output_names.iter().enumerate().map(|(i, n)| (n.as_str(), Var::Output(i))));
+        vars.extend(
+            self.input_names
+                .iter()
+                .enumerate()
+                .map(|(i, n)| (n.as_str(), Var::Input(i))),
+        );
+        vars.extend(
+            self.output_names
+                .iter()
+                .enumerate()
+                .map(|(i, n)| (n.as_str(), Var::Output(i))),
+        );
         vars.push(("x", Var::Degree));
         let expr = match crate::formula::parse_formula(text, &vars) {
             Ok(expr) => expr,

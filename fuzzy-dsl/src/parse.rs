@@ -650,9 +650,12 @@ impl Builder<'_> {
                 let text = kids(body_pair)
                     .find(|p| p.as_rule() == Rule::formula_text)
                     .expect("a formula has a text");
+                // Leading blanks are skipped by the grammar; trailing ones too here.
+                let span = span_of(&text);
+                let trimmed = text.as_str().trim_end();
                 TermBody::Formula {
-                    span: span_of(&text),
-                    text: text.as_str().to_owned(),
+                    span: Span::new(span.start, span.start + trimmed.len()),
+                    text: trimmed.to_owned(),
                 }
             }
             _ => TermBody::Expr(self.expr(body_pair)),

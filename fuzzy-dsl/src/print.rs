@@ -686,7 +686,7 @@ rules {
             1 => prop_oneof![
                 Just("sin(E) / E"),
                 Just("fabs(U - x)"),
-                Just(" (1 + (2)) * pow(E, 2) "),
+                Just("(1 + (2)) * pow(E,\n 2)"),
                 Just("~E^2 % 3"),
             ]
             .prop_map(|text| TermBody::Formula { text: text.to_owned(), span: Span::default() }),

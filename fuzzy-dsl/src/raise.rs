@@ -16,12 +16,12 @@ use fuzzy_core::{
     TNorm, TypeReducer,
 };
 
-use crate::formula::{print_formula, Flavor};
 use crate::ast::{
     Antecedent, Arg, ArgValue, BinOp, Call, CmpOp, Expr, File, Ident, Item, Lower, LowerModifier,
     MfTerm, Proposition, Rule, RuleEntry, RulesBlock, Setting, Span, StringLit, SystemBlock, Term,
     TermBody, Universe, Value, VarBlock,
 };
+use crate::formula::{print_formula, Flavor};
 
 /// What a system has that a rule file cannot say.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -63,11 +63,7 @@ pub fn raise(system: &System) -> Result<File, RaiseError> {
         items.push(Item::Input(input_block(input, system.kind())?));
     }
     for output in system.outputs() {
-        items.push(Item::Output(output_block(
-            output,
-            system,
-            &input_names,
-        )?));
+        items.push(Item::Output(output_block(output, system, &input_names)?));
     }
     for block in system.blocks() {
         let mut entries = Vec::with_capacity(block.rules.len());
@@ -269,11 +265,7 @@ fn input_block(input: &fuzzy_core::Input, kind: SystemType) -> Result<VarBlock, 
     })
 }
 
-fn output_block(
-    output: &Output,
-    system: &System,
-    inputs: &[&str],
-) -> Result<VarBlock, RaiseError> {
+fn output_block(output: &Output, system: &System, inputs: &[&str]) -> Result<VarBlock, RaiseError> {
     let kind = system.kind();
     let is_mamdani = output
         .terms()
@@ -332,7 +324,11 @@ fn output_block(
             OutputSet::Linear(linear) => TermBody::Expr(linear_expr(linear, inputs)?),
             OutputSet::Formula(formula) => TermBody::Formula {
                 text: formula_text(system, formula).map_err(|message| RaiseError {
-                    message: format!("term '{}' of output '{}': {message}", term.name, output.name()),
+                    message: format!(
+                        "term '{}' of output '{}': {message}",
+                        term.name,
+                        output.name()
+                    ),
                 })?,
                 span: Span::default(),
             },

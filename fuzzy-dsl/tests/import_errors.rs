@@ -106,7 +106,7 @@ const CASES: &[Case] = &[
     (Format::Fll, FLL, "term: low Triangle 0.000 0.000 1.000", "term: low Triangle 1.000 0.000 1.000", "low Triangle 1.000 0.000 1.000", "term 'low': invalid triangle: need a <= b <= c, got a = 1, b = 0, c = 1"),
     (Format::Fll, FLL, "if x is low then y is small", "if x is lo then y is small", "lo then", "unknown term 'lo' of input 'x'"),
     (Format::Fll, FLL, "if x is low then y is small", "if z is low then y is small", "z is", "unknown variable 'z'"),
-    (Format::Fll, FLL, "if x is low then y is small", "if x is low then y is very small", "very", "hedges in conclusions are not supported: fuzzylite applies them to the activation degree, the engine to the output set"),
+    (Format::Fll, FLL, "if x is low then y is small", "if x is low then y is very small", "very", "hedges on conclusions of Mamdani outputs are not supported: fuzzylite applies them to the activation degree, the engine to the output set"),
     (Format::Fll, FLL, "if x is low then y is small", "if (x is low then y is small", "then y is small", "expected ')'"),
     (Format::Fll, FLL, "if x is low then y is small", "if x is low then y is small with 2", "2", "weight 2 outside [0, 1]"),
     (Format::Fll, FLL, "if x is low then y is small", "if x is low y is small", "y is small", "expected 'then', found 'y'"),
@@ -115,7 +115,8 @@ const CASES: &[Case] = &[
     (Format::Fll, FLL, "activation: General", "activation: Generous", "Generous", "unknown activation 'Generous'"),
     (Format::Fll, FLL, "lock-range: false\n  aggregation", "lock-range: maybe\n  aggregation", "maybe", "expected 'true' or 'false'"),
     (Format::Fll, FLL, "  enabled: true\n  range: 0.000 1.000\n  lock-range: false\n  term: low", "  enabled: true\n  ranges: 0.000 1.000\n  lock-range: false\n  term: low", "ranges", "unknown or misplaced property 'ranges'"),
-    (Format::Fll, FLL, "  term: small Triangle", "  term: small Function x*y", "x*y", "term 'small': Function terms are supported only when linear in the inputs (the engine has no formula terms): 'y' is not an input"),
+    (Format::Fll, FLL, "  term: small Triangle", "  term: small Function x*y $", "$", "term 'small': unexpected character '$' in a formula"),
+    (Format::Fll, FLL, "  term: small Triangle", "  term: small Function sinn(x)", "sinn", "term 'small': unknown function 'sinn'"),
     (Format::Fll, FLL, "Engine: e\n", "Engine: e\nbroken line\n", "broken line", "expected 'key: value'"),
     (Format::Fis, FIS, "MF2='high':'trimf',[0 1 1]", "MF2='high':'trimff',[0 1 1]", "'trimff'", "term 'high': unknown membership function 'trimff'"),
     (Format::Fis, FIS, "MF2='high':'trimf',[0 1 1]", "MF2='high':'trimf',[0 1]", "[0 1]\n\n[Output1]", "term 'high': trimf takes 3 parameters, found 2"),
@@ -130,7 +131,6 @@ const CASES: &[Case] = &[
     (Format::Fis, FIS, "AndMethod='min'", "AndMethod='minn'", "'minn'", "unknown AndMethod 'minn'"),
     (Format::Fis, FIS, "NumInputs=1", "NumInputs=2", "", "missing section [Input2] (NumInputs says there are at least 2)"),
     (Format::Fis, FIS, "Name='x'", "Name=x", "x\nRange", "expected a quoted string such as 'name'"),
-    (Format::Fis, FIS, "MF2='high'", "MF2='low'", "'low':'trimf',[0 1 1]", "duplicate term name 'low' in input 'x'"),
     (Format::Fis, FIS, "Range=[0 1]\nNumMFs=2\nMF1='low'", "Range=[1 0]\nNumMFs=2\nMF1='low'", "[Input1]", "input 1: variable 'x' has invalid range [1, 0]: need finite min < max"),
     (Format::T2fis, T2FIS, "[0 0 0.5 0.5]", "[0 0 0.5]", "[0 0 0.5]", "term 'lowL': trimf takes 3 parameters, found 2 (the last number is the height)"),
     (Format::T2fis, T2FIS, "[0.1 0.2]", "[0.2 0.1]", "[0.2 0.1]", "term 'a': interval constant with lower end above upper end"),
@@ -211,4 +211,38 @@ fn diagnostics_render_with_a_caret() {
         rendered.contains("help: did you mean 'Triangle'?"),
         "{rendered}"
     );
+}
+
+/// Duplicate term names are read with a warning, later ones renamed; `.fll` rules bind to
+/// the first of them, as fuzzylite does.
+#[test]
+fn duplicate_term_names_are_renamed_with_a_warning() {
+    let source = FLL.replace(
+        "  term: big Triangle 0.000 1.000 1.000",
+        "  term: big Triangle 0.000 1.000 1.000\n  term: small Triangle 0.500 1.000 1.000",
+    );
+    assert_ne!(source, FLL);
+    let (system, warnings) =
+        fuzzy_dsl::fll::read_with_warnings(&source, "case.fll").expect("duplicates are accepted");
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0]
+        .message
+        .contains("duplicate term name 'small' renamed 'small_2'"));
+    let output = &system.outputs()[0];
+    let first = output.term_id("small").expect("the first keeps its name");
+    assert!(output.term_id("small_2").is_some());
+    let concluded: Vec<usize> = system.blocks()[0]
+        .rules
+        .iter()
+        .flat_map(|r| &r.consequents)
+        .map(|c| c.term.0)
+        .collect();
+    assert!(concluded.contains(&first.0));
+    assert!(!concluded.contains(&2), "no rule binds to the renamed term");
+    let source = FIS.replace("MF2='high'", "MF2='low'");
+    let (system, warnings) =
+        fuzzy_dsl::fis::read_with_warnings(&source, "case.fis").expect("duplicates are accepted");
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].message.contains("renamed 'low_2'"));
+    assert!(system.inputs()[0].term_id("low_2").is_some());
 }

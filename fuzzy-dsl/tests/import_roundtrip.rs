@@ -7,18 +7,11 @@ use fuzzy_dsl::formats::{json, Format};
 use fuzzy_dsl::{fis, fll, t2fis};
 use import_common::{assert_same_outputs, corpus, files, name};
 
-/// `.fll` files the engine cannot express (see tests/conformance.rs at the root).
-const FLL_UNSUPPORTED: [&str; 3] = [
-    "approximation.fll",
-    "juggler.fll",
-    "sugeno_tip_calculator.fll",
-];
+/// `.fll` files the engine cannot express (see tests/conformance.rs at the root): none
+/// since formulas, hedged Sugeno conclusions and duplicate term names are read.
+const FLL_UNSUPPORTED: [&str; 0] = [];
 /// `.fis` files the engine cannot express.
-const FIS_UNSUPPORTED: [&str; 3] = [
-    "approximation.fis",
-    "juggler.fis",
-    "sugeno_tip_calculator.fis",
-];
+const FIS_UNSUPPORTED: [&str; 0] = [];
 
 #[test]
 fn every_fll_round_trips_through_fll_and_json() {
@@ -41,7 +34,7 @@ fn every_fll_round_trips_through_fll_and_json() {
         assert_eq!(system, from_json, "{file}");
         n += 1;
     }
-    assert_eq!(n, 36);
+    assert_eq!(n, 39);
 }
 
 #[test]
@@ -65,7 +58,7 @@ fn every_fis_round_trips_through_fis_and_json() {
         }
         n += 1;
     }
-    assert_eq!(n, 36);
+    assert_eq!(n, 39);
 }
 
 #[test]

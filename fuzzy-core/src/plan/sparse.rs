@@ -196,12 +196,7 @@ impl Plan {
                             };
                             sum_w += g;
                             sum_wz += g * consequents[link.term as usize]
-                                .value(
-                                    &scratch.x,
-                                    &scratch.previous,
-                                    g,
-                                    &mut scratch.formula_stack,
-                                )
+                                .value(&scratch.x, &scratch.previous, g, &mut scratch.formula_stack)
                                 .lower;
                         }
                     }

@@ -929,10 +929,7 @@ impl<'a> Reader<'_, 'a> {
             let section = self.variable_section("Input", idx)?;
             let (name, range, mfs) = self.variable(section)?;
             let mut input = Input::new(name, range.0, range.1);
-            let specs: Vec<MfSpec<'_>> = mfs
-                .iter()
-                .map(|e| ini.mf(e))
-                .collect::<Result<_, _>>()?;
+            let specs: Vec<MfSpec<'_>> = mfs.iter().map(|e| ini.mf(e)).collect::<Result<_, _>>()?;
             let names = self.unique_names("input", name, &specs);
             for (spec, term_name) in specs.iter().zip(names) {
                 let mf = self.input_mf(spec, type2)?;
@@ -943,15 +940,21 @@ impl<'a> Reader<'_, 'a> {
                 .map_err(|e| self.err(section.header.span(), format!("input {idx}: {e}")))?;
         }
         // Formulas read `x` (the degree, as in fuzzylite), the inputs and every output.
-        let input_names: Vec<String> =
-            system.inputs().iter().map(|i| i.name().to_owned()).collect();
+        let input_names: Vec<String> = system
+            .inputs()
+            .iter()
+            .map(|i| i.name().to_owned())
+            .collect();
         let mut vars: Vec<(&str, Var)> = vec![("x", Var::Degree)];
         for (i, input) in input_names.iter().enumerate() {
             vars.push((input.as_str(), Var::Input(i)));
         }
         for idx in 1..=n_outputs {
             let section = self.variable_section("Output", idx)?;
-            vars.push((ini.string(ini.require(section, "Name")?)?, Var::Output(idx - 1)));
+            vars.push((
+                ini.string(ini.require(section, "Name")?)?,
+                Var::Output(idx - 1),
+            ));
         }
         for idx in 1..=n_outputs {
             let section = self.variable_section("Output", idx)?;
@@ -1198,8 +1201,19 @@ impl<'a> Reader<'_, 'a> {
         for (spec, term_name) in specs.iter().zip(names) {
             let set = match spec.kind {
                 "function" if is_sugeno => {
-                    let text = spec.params_text;
-                    let span = spec.params_span;
+                    // `[formula]`: the text between the brackets.
+                    let inner = spec
+                        .params_text
+                        .strip_prefix('[')
+                        .and_then(|t| t.strip_suffix(']'))
+                        .unwrap_or(spec.params_text);
+                    let offset =
+                        spec.params_text.len() - spec.params_text.trim_start_matches('[').len();
+                    let text = inner;
+                    let span = Span::new(
+                        spec.params_span.start + offset,
+                        spec.params_span.start + offset + inner.len(),
+                    );
                     let expr = parse_formula(text, vars).map_err(|e| {
                         let at = Span::new(span.start + e.range.start, span.start + e.range.end);
                         self.err(at, format!("term '{}': {}", spec.name, e.message))
@@ -1483,6 +1497,7 @@ impl<'a> Reader<'_, 'a> {
             }
         };
         let mut conclusions = Vec::new();
+        let mut carried: Vec<Hedge> = Vec::new();
         for (output_idx, &(code, span)) in consequents.iter().enumerate() {
             let (term, hedges) = decode_index(code).map_err(|m| self.err(span, m))?;
             if term == 0 {
@@ -1499,12 +1514,16 @@ impl<'a> Reader<'_, 'a> {
                     ),
                 ));
             }
-            if !hedges.is_empty() && variable.method() != Ok(OutputMethod::Mamdani) {
-                return Err(self.err(
-                    span,
-                    format!("hedges on the conclusion of '{}' need a Mamdani output (the engine hedges the output set)", variable.name()),
-                ));
+            // fuzzylite's encoded hedges (`1.2` is `very`): on a Mamdani output they hedge
+            // the set (MATLAB's negative index is `not`); on the others the activation
+            // degree, carried over to the later conclusions as fuzzylite's
+            // `Consequent::modify` does (see the `.fll` reader).
+            let mut hedges = hedges;
+            let own = hedges.clone();
+            if variable.method() != Ok(OutputMethod::Mamdani) {
+                hedges.extend_from_slice(&carried);
             }
+            carried.splice(0..0, own);
             conclusions.push(Consequent {
                 output: OutputId(output_idx),
                 term: TermId(term - 1),
@@ -1731,7 +1750,10 @@ fn write_system(system: &System) -> Result<String, ExportError> {
                     let text = crate::fll::formula_text(system, formula, Flavor::Fuzzylite)
                         .map_err(|e| fail(format!("term '{}': {e}", term.name)))?;
                     if text.contains([']', '\'', '\n']) {
-                        return Err(fail(format!("term '{}': the formula cannot be quoted", term.name)));
+                        return Err(fail(format!(
+                            "term '{}': the formula cannot be quoted",
+                            term.name
+                        )));
                     }
                     format!("'function',[{text}]")
                 }
@@ -1843,15 +1865,29 @@ fn rule_text(system: &System, rule: &Rule) -> Result<String, String> {
             .ok_or_else(|| "hedges a .fis index cannot encode".to_owned())?;
     }
     let mut outputs = vec!["0".to_owned(); system.outputs().len()];
-    for c in &rule.consequents {
+    // The reader carries the hedges of each conclusion over to the later non-Mamdani ones
+    // (fuzzylite's `Consequent::modify`), in output order: fold that back.
+    let mut in_order: Vec<&Consequent> = rule.consequents.iter().collect();
+    in_order.sort_by_key(|c| c.output.0);
+    let mut carried: Vec<Hedge> = Vec::new();
+    for c in in_order {
         if outputs[c.output.0] != "0" {
             return Err(format!(
                 "output '{}' concluded twice",
                 system.outputs()[c.output.0].name()
             ));
         }
-        outputs[c.output.0] = encode_index(c.term.0 + 1, &c.hedges)
+        let mamdani = system.outputs()[c.output.0].method() == Ok(OutputMethod::Mamdani);
+        let own = if mamdani {
+            &c.hedges[..]
+        } else {
+            c.hedges.strip_suffix(&carried[..]).ok_or_else(|| {
+                "conclusion hedges that do not follow fuzzylite's carrying over to later conclusions".to_owned()
+            })?
+        };
+        outputs[c.output.0] = encode_index(c.term.0 + 1, own)
             .ok_or_else(|| "hedges a .fis index cannot encode".to_owned())?;
+        carried.splice(0..0, own.iter().copied());
     }
     Ok(format!(
         "{}, {} ({}) : {}",

@@ -72,8 +72,8 @@ use fuzzy_core::{Formula as CoreFormula, OutputMethod};
 
 use crate::ast::Span;
 use crate::diagnostics::{did_you_mean, Diagnostic};
-use crate::formula::{parse_formula, print_formula, Flavor};
 use crate::formats::{diag, lines, number, parse_number, words, ExportError, Line};
+use crate::formula::{parse_formula, print_formula, Flavor};
 
 /// fuzzylite's tolerance in comparisons (`fuzzylite::macheps`).
 pub const MACHEPS: f64 = 1e-6;
@@ -679,8 +679,18 @@ impl<'a> Reader<'a> {
             };
             let names = self.unique_names("output", def.name, &def.terms);
             let mut formula_vars: Vec<(&str, Var)> = vec![("x", Var::Degree)];
-            formula_vars.extend(inputs.iter().enumerate().map(|(i, d)| (d.name, Var::Input(i))));
-            formula_vars.extend(outputs.iter().enumerate().map(|(i, d)| (d.name, Var::Output(i))));
+            formula_vars.extend(
+                inputs
+                    .iter()
+                    .enumerate()
+                    .map(|(i, d)| (d.name, Var::Input(i))),
+            );
+            formula_vars.extend(
+                outputs
+                    .iter()
+                    .enumerate()
+                    .map(|(i, d)| (d.name, Var::Output(i))),
+            );
             for (term, name) in def.terms.iter().zip(names) {
                 let set = match term.kind {
                     "Constant" => {
