@@ -607,9 +607,7 @@ fn call2(f: Function, a: f64, b: f64) -> f64 {
         Function::Min => {
             if a.is_nan() {
                 b
-            } else if b.is_nan() {
-                a
-            } else if a < b {
+            } else if b.is_nan() || a < b {
                 a
             } else {
                 b
@@ -618,9 +616,7 @@ fn call2(f: Function, a: f64, b: f64) -> f64 {
         Function::Max => {
             if a.is_nan() {
                 b
-            } else if b.is_nan() {
-                a
-            } else if a > b {
+            } else if b.is_nan() || a > b {
                 a
             } else {
                 b

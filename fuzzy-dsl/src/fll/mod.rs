@@ -2078,7 +2078,7 @@ impl Writer {
                 let own = c
                     .hedges
                     .strip_suffix(carried)
-                    .filter(|_| !(mamdani && !c.hedges.is_empty()));
+                    .filter(|_| !mamdani || c.hedges.is_empty());
                 let Some(own) = own else {
                     return Err(fail(format!(
                         "rule {} of block '{}': {}",
