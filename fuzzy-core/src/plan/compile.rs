@@ -226,7 +226,9 @@ impl Compiler {
                             let (rule, mid) = self.links[links.start as usize..links.end as usize]
                                 .iter()
                                 .map(|link| {
-                                    let c = consequents[link.term as usize].eval(&[]);
+                                    let c = consequents[link.term as usize]
+                                        .constant()
+                                        .expect("orders are built for constants only");
                                     // As `unsorted_sums` in reduce/point.rs computes it.
                                     (link.rule, 0.5 * (c.lower + c.upper))
                                 })
