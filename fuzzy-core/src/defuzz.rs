@@ -166,22 +166,36 @@ const FUZZYLITE_EPS: f64 = 1e-6;
 #[must_use]
 pub fn defuzzify(defuzzifier: Defuzzifier, points: SamplePoints, xs: &[f64], mu: &[f64]) -> f64 {
     debug_assert_eq!(xs.len(), mu.len());
-    let total: f64 = mu.iter().sum();
-    if !(total > 0.0) {
-        return f64::NAN;
-    }
+    // The set is empty when its grades sum to 0 (or NaN).
+    let total = || Some(mu.iter().sum::<f64>()).filter(|&total| total > 0.0);
     match defuzzifier {
-        Defuzzifier::Centroid if points == SamplePoints::Trapezoid => centroid_trapezoid(xs, mu),
-        Defuzzifier::Centroid => centroid(xs, mu),
-        Defuzzifier::Bisector => match points {
-            SamplePoints::Endpoints | SamplePoints::Trapezoid => bisector_matlab(xs, mu, total),
-            SamplePoints::Midpoints => bisector_fuzzylite(xs, mu),
+        Defuzzifier::Centroid => {
+            // The centroid's own area says whether the set is empty: one pass, not two.
+            let (moment, area) = match points {
+                SamplePoints::Trapezoid => centroid_sums_trapezoid(xs, mu),
+                SamplePoints::Endpoints | SamplePoints::Midpoints => centroid_sums(xs, mu),
+            };
+            if area > 0.0 {
+                moment / area
+            } else {
+                f64::NAN
+            }
+        }
+        Defuzzifier::Bisector => match (total(), points) {
+            (None, _) => f64::NAN,
+            (Some(total), SamplePoints::Endpoints | SamplePoints::Trapezoid) => {
+                bisector_matlab(xs, mu, total)
+            }
+            (Some(_), SamplePoints::Midpoints) => bisector_fuzzylite(xs, mu),
         },
         Defuzzifier::MeanOfMaximum
         | Defuzzifier::SmallestOfMaximum
-        | Defuzzifier::LargestOfMaximum => match points {
-            SamplePoints::Endpoints | SamplePoints::Trapezoid => maxima_matlab(defuzzifier, xs, mu),
-            SamplePoints::Midpoints => maxima_fuzzylite(defuzzifier, xs, mu),
+        | Defuzzifier::LargestOfMaximum => match (total(), points) {
+            (None, _) => f64::NAN,
+            (Some(_), SamplePoints::Endpoints | SamplePoints::Trapezoid) => {
+                maxima_matlab(defuzzifier, xs, mu)
+            }
+            (Some(_), SamplePoints::Midpoints) => maxima_fuzzylite(defuzzifier, xs, mu),
         },
         Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum => f64::NAN,
     }
@@ -191,30 +205,62 @@ pub fn defuzzify(defuzzifier: Defuzzifier, points: SamplePoints, xs: &[f64], mu:
 #[inline]
 #[must_use]
 pub fn centroid(xs: &[f64], mu: &[f64]) -> f64 {
-    let mut area = 0.0;
-    let mut moment = 0.0;
-    for (&x, &m) in xs.iter().zip(mu) {
-        area += m;
-        moment += x * m;
-    }
+    let (moment, area) = centroid_sums(xs, mu);
     moment / area
 }
 
 /// The centroid with trapezoid-rule weights (half at both ends), as Octave's `trapz`.
 #[must_use]
 pub fn centroid_trapezoid(xs: &[f64], mu: &[f64]) -> f64 {
-    let n = xs.len();
+    let (moment, area) = centroid_sums_trapezoid(xs, mu);
+    moment / area
+}
+
+/// Lanes of the centroid sums: independent partial sums, so that the additions pipeline
+/// (one running sum waits about 4 cycles per sample) and vectorize.
+const SUM_LANES: usize = 8;
+
+/// `(sum x mu, sum mu)` in [`SUM_LANES`] partial sums, combined pairwise.
+#[inline]
+fn centroid_sums(xs: &[f64], mu: &[f64]) -> (f64, f64) {
+    let n = xs.len().min(mu.len());
+    let (xs, mu) = (&xs[..n], &mu[..n]);
+    let mut area = [0.0; SUM_LANES];
+    let mut moment = [0.0; SUM_LANES];
+    let chunks = n / SUM_LANES * SUM_LANES;
+    for (x, m) in xs[..chunks]
+        .chunks_exact(SUM_LANES)
+        .zip(mu[..chunks].chunks_exact(SUM_LANES))
+    {
+        for l in 0..SUM_LANES {
+            area[l] += m[l];
+            moment[l] += x[l] * m[l];
+        }
+    }
+    for (l, (&x, &m)) in xs[chunks..].iter().zip(&mu[chunks..]).enumerate() {
+        area[l] += m;
+        moment[l] += x * m;
+    }
+    (pairwise(moment), pairwise(area))
+}
+
+/// The trapezoid rule's sums: [`centroid_sums`] of the inner samples plus half of each end.
+#[inline]
+fn centroid_sums_trapezoid(xs: &[f64], mu: &[f64]) -> (f64, f64) {
+    let n = xs.len().min(mu.len());
     if n < 2 {
-        return centroid(xs, mu);
+        return centroid_sums(xs, mu);
     }
     let ends_area = 0.5 * (mu[0] + mu[n - 1]);
     let ends_moment = 0.5 * (xs[0] * mu[0] + xs[n - 1] * mu[n - 1]);
-    let (mut area, mut moment) = (0.0, 0.0);
-    for (&x, &m) in xs[1..n - 1].iter().zip(&mu[1..n - 1]) {
-        area += m;
-        moment += x * m;
-    }
-    (moment + ends_moment) / (area + ends_area)
+    let (moment, area) = centroid_sums(&xs[1..n - 1], &mu[1..n - 1]);
+    (moment + ends_moment, area + ends_area)
+}
+
+/// The sum of the partial sums, pairwise.
+#[inline]
+fn pairwise(v: [f64; SUM_LANES]) -> f64 {
+    ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]))
 }
 
 /// MATLAB's `defuzz(..., 'bisector')`: the first sample where the running sum reaches half.

@@ -33,8 +33,10 @@ impl Plan {
                 let xs = &self.grids[grid.start as usize..grid.end as usize];
                 let n = xs.len();
                 let (agg_lo, agg_hi) = (&mut scratch.agg_lo[..n], &mut scratch.agg_hi[..n]);
-                agg_lo.fill(aggregation.identity());
                 agg_hi.fill(aggregation.identity());
+                if self.kind == SystemType::Interval2 {
+                    agg_lo.fill(aggregation.identity());
+                }
                 let mut fired = false;
                 for link in links {
                     let (w_lo, w_hi) = (
@@ -339,7 +341,8 @@ fn aggregate(aggregation: SNorm, implication: TNorm, w: f64, set: &[f64], agg: &
     #[inline(always)]
     fn max_nan(a: f64, b: f64) -> f64 {
         let m = if a > b { a } else { b };
-        if a.is_nan() || b.is_nan() {
+        // `|`, not `||`: no branch, so the loops below vectorize.
+        if a.is_nan() | b.is_nan() {
             f64::NAN
         } else {
             m
@@ -348,7 +351,7 @@ fn aggregate(aggregation: SNorm, implication: TNorm, w: f64, set: &[f64], agg: &
     #[inline(always)]
     fn min_nan(a: f64, b: f64) -> f64 {
         let m = if a < b { a } else { b };
-        if a.is_nan() || b.is_nan() {
+        if a.is_nan() | b.is_nan() {
             f64::NAN
         } else {
             m

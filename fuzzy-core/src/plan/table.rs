@@ -41,6 +41,8 @@ pub(crate) struct Table {
     pair: Option<[Axis; 2]>,
     /// Rule weights, from `first_rule`.
     weight: Vec<f64>,
+    /// True when every weight is 1.
+    unit_weights: bool,
     /// The conclusions of the only output, when it is a fast weighted average of a pair
     /// (from `first_rule`): its sums are accumulated while firing.
     fused: Option<Vec<f64>>,
@@ -245,6 +247,7 @@ impl Table {
             fused,
             cos,
             weight: plan.rules.iter().map(|r| r.weight).collect(),
+            unit_weights: plan.rules.iter().all(|r| r.weight == 1.0),
             support_lo,
             support_hi,
             load,
@@ -816,7 +819,7 @@ fn pair_grades(plan: &Plan, pair: &[Axis; 2], x: &[f64]) -> PairGrades {
 }
 
 /// The sums of a type-1 weighted average over a pair's fired cells, in rule order, as
-/// `weighted` in infer.rs.
+/// `weighted` in infer.rs. Upper grades only, kept compactly (term `first + k` at `k`).
 #[inline(always)]
 fn pair_sums(
     table: &Table,
@@ -826,21 +829,48 @@ fn pair_sums(
     scratch: &Scratch,
     and: impl Fn(f64, f64) -> f64,
 ) -> (f64, f64) {
-    let PairGrades {
-        hi: mu,
-        first,
-        last,
-        ..
-    } = pair_grades(plan, pair, &scratch.x);
+    let mut mu = [[0.0f64; MAX_TERMS]; 2];
+    let mut first = [0usize; 2];
+    let mut count = [0usize; 2];
+    for (pos, axis) in pair.iter().enumerate() {
+        let x = scratch.x[axis.input];
+        // Both ends ascending: the counts are the partition points.
+        let lo = axis.hi.iter().map(|&hi| usize::from(hi < x)).sum::<usize>();
+        let hi = axis
+            .lo
+            .iter()
+            .map(|&lo| usize::from(lo <= x))
+            .sum::<usize>();
+        let lo = lo.min(MAX_TERMS);
+        let n = hi.clamp(lo, MAX_TERMS) - lo;
+        for (k, grade) in mu[pos][..n].iter_mut().enumerate() {
+            let term = lo + k;
+            *grade = plan
+                .table_grade(axis.grade[term], axis.base + term, x)
+                .upper;
+        }
+        first[pos] = lo;
+        count[pos] = n;
+    }
     let (outer, inner) = (table.nest[0] as usize, table.nest[1] as usize);
     let (s_outer, s_inner) = (table.stride[outer] as usize, table.stride[inner] as usize);
     let (mut sum_w, mut sum_wz) = (0.0, 0.0);
-    for i in first[outer]..last[outer] {
-        for j in first[inner]..last[inner] {
-            let cell = i * s_outer + j * s_inner;
-            let (t0, t1) = if outer == 0 { (i, j) } else { (j, i) };
-            // The `and` chain in load order, as `rule_grade`; then the weight.
-            let g = table.weight[cell] * and(mu[0][t0], mu[1][t1]);
+    for a in 0..count[outer] {
+        for b in 0..count[inner] {
+            let cell = (first[outer] + a) * s_outer + (first[inner] + b) * s_inner;
+            let (m0, m1) = if outer == 0 {
+                (mu[0][a], mu[1][b])
+            } else {
+                (mu[0][b], mu[1][a])
+            };
+            // The `and` chain in load order, as `rule_grade`; then the weight (1 * x = x
+            // exactly, so unit weights are skipped).
+            let g = and(m0, m1);
+            let g = if table.unit_weights {
+                g
+            } else {
+                table.weight[cell] * g
+            };
             if g > 0.0 {
                 sum_w += g;
                 sum_wz += g * value[cell];
