@@ -1233,18 +1233,20 @@ impl CosSums {
 /// [`TypeReducer::Exact`] over lanes: `exact_left` and `exact_right` of reduce/exact.rs on
 /// the compile-time sorted consequents, then `y = (y_l + y_r) / 2`.
 fn exact_lanes(cos: &CosPoints, scratch: &BatchScratch) -> Lane {
-    let mut fired = [0u64; LANES];
-    for &rule_idx in &cos.left_rule {
-        let hi = &scratch.w_hi[rule_idx as usize];
-        for l in 0..LANES {
-            fired[l] |= u64::from(hi[l] > 0.0);
-        }
-    }
-    let y_l = exact_side::<true>(&cos.left_rule, &cos.left_c, scratch);
-    let y_r = exact_side::<false>(&cos.right_rule, &cos.right_c, scratch);
+    // Nothing fired (or NaN) shows as an upper sum that is not positive, which
+    // `exact_search` checks: no separate pass for the fired mask.
+    let (num, den) = lower_sums(&cos.left_rule, &cos.left_c, scratch);
+    let y_l = exact_search::<true>(&cos.left_rule, &cos.left_c, scratch, num, den);
+    // Crisp consequents sort alike at both ends: the all-lower sums are the same.
+    let (num, den) = if cos.same_orders {
+        (num, den)
+    } else {
+        lower_sums(&cos.right_rule, &cos.right_c, scratch)
+    };
+    let y_r = exact_search::<false>(&cos.right_rule, &cos.right_c, scratch, num, den);
     let mut y = ZERO;
     for l in 0..LANES {
-        let valid = fired[l] != 0 && !y_l[l].is_nan() && !y_r[l].is_nan();
+        let valid = !y_l[l].is_nan() && !y_r[l].is_nan();
         y[l] = if valid {
             0.5 * (y_l[l] + y_r[l])
         } else {
@@ -1254,19 +1256,16 @@ fn exact_lanes(cos: &CosPoints, scratch: &BatchScratch) -> Lane {
     y
 }
 
-/// One end of the exact reduction over lanes (`LEFT`: the minimum of `exact_left`, else
-/// the maximum of `exact_right`), with the scalar sums in the scalar order.
+/// The all-lower sums `(sum lo c, sum lo)` of one end over lanes, in the scalar order.
 ///
-/// Branch-free: the best quotient is kept with selects, one division per switch point as in
-/// the scalar code (with 32 lanes the divisions pipeline). A division-free variant that
-/// compares `num_k * den_best` with `num_best * den_k` exactly (FMA double-double products,
-/// then one division) was measured about 3x slower here, because of the checks its
-/// exactness needs near underflow.
+/// The search that follows (`exact_search`) is branch-free: the best quotient is kept with
+/// selects, one division per switch point as in the scalar code (with 32 lanes the
+/// divisions pipeline). A division-free variant that compares `num_k * den_best` with
+/// `num_best * den_k` exactly (FMA double-double products, then one division) was measured
+/// about 3x slower here, because of the checks its exactness needs near underflow.
 #[inline]
-fn exact_side<const LEFT: bool>(rules: &[u32], c: &[f64], scratch: &BatchScratch) -> Lane {
-    let n = rules.len();
-    debug_assert!(n >= 1 && c.len() == n);
-    // All lower grades.
+fn lower_sums(rules: &[u32], c: &[f64], scratch: &BatchScratch) -> (Lane, Lane) {
+    debug_assert!(!rules.is_empty() && c.len() == rules.len());
     let mut num = ZERO;
     let mut den = ZERO;
     for (&rule_idx, &c) in rules.iter().zip(c) {
@@ -1276,7 +1275,7 @@ fn exact_side<const LEFT: bool>(rules: &[u32], c: &[f64], scratch: &BatchScratch
             den[l] += lo[l];
         }
     }
-    exact_search::<LEFT>(rules, c, scratch, num, den)
+    (num, den)
 }
 
 /// The order in which switch points are visited, as index `i` added to the sums: the left

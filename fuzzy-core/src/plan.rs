@@ -145,6 +145,8 @@ pub(crate) struct CosPoints {
     /// reducers' sums run in this order: `reduce_unsorted`).
     pub(crate) rule: Vec<u32>,
     pub(crate) mid: Vec<f64>,
+    /// True when both ends have the same order and points (crisp consequents).
+    pub(crate) same_orders: bool,
 }
 
 #[derive(Clone, Debug)]

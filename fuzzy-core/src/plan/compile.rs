@@ -233,6 +233,7 @@ impl Compiler {
                                     (link.rule, 0.5 * (c.lower + c.upper))
                                 })
                                 .unzip();
+                            let same_orders = left_rule == right_rule && left_c == right_c;
                             Some(CosPoints {
                                 left_rule,
                                 left_c,
@@ -240,6 +241,7 @@ impl Compiler {
                                 right_c,
                                 rule,
                                 mid,
+                                same_orders,
                             })
                         }
                         _ => None,
