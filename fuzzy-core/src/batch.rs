@@ -93,6 +93,9 @@ pub struct BatchScratch {
     kernels: Vec<OutputKernel>,
     /// A rule table fired and inferred in one pass (see [`TableKernel`]).
     table: Option<TableKernel>,
+    /// True for rule tables without a [`TableKernel`] whose scalar pair kernel applies:
+    /// each point is evaluated by [`Plan::eval`].
+    pair_per_point: bool,
     /// Per-point inference of outputs without a lane kernel.
     scalar: Scratch,
     /// Indexed by output: the last output, for [`NoFire::Previous`].
@@ -202,6 +205,7 @@ impl BatchScratch {
             all_chains: false,
             kernels: vec![OutputKernel::PerPoint; n_outputs],
             table: None,
+            pair_per_point: false,
             scalar: Scratch::new(plan),
             previous: vec![f64::NAN; n_outputs],
             point_in: vec![0.0; plan.inputs.len()],
@@ -365,6 +369,10 @@ impl Plan {
                     )
             });
         scratch.table = self.table_kernel(scratch);
+        scratch.pair_per_point = scratch.table.is_none()
+            && self.outputs.len() == 1
+            && self.table.as_ref().is_some_and(|t| t.has_pair_kernel())
+            && matches!(scratch.kernels[0], OutputKernel::PerPoint);
         scratch.needs_lower = self
             .blocks
             .iter()
@@ -550,9 +558,11 @@ impl Plan {
     /// Evaluates points `start..start + len` (`len <= LANES`) into `scratch.y`.
     fn chunk(&self, inputs: &[&[f64]], start: usize, len: usize, scratch: &mut BatchScratch) {
         debug_assert!((1..=LANES).contains(&len));
-        if self.formulas_read_outputs {
+        if self.formulas_read_outputs || scratch.pair_per_point {
             // Each output reads the ones before it after their policies: [`Plan::eval`]
-            // point by point is the definition, so it is used as is.
+            // point by point is the definition, so it is used as is. Rule tables whose
+            // output has no lane kernel (the iterative reducers) also take this path: the
+            // scalar pair kernel reduces the few fired cells, not every rule.
             for l in 0..len {
                 for (x, column) in scratch.point_in.iter_mut().zip(inputs) {
                     *x = column[start + l];

@@ -295,6 +295,12 @@ impl Table {
         })
     }
 
+    /// True when [`Plan::eval`] has a pair kernel for this table's only output (unless more
+    /// cells fire than it keeps).
+    pub(crate) fn has_pair_kernel(&self) -> bool {
+        self.pair.is_some() && (self.fused.is_some() || self.cos.is_some())
+    }
+
     /// Rule weights, from the first rule.
     pub(crate) fn weights(&self) -> &[f64] {
         &self.weight
@@ -774,7 +780,7 @@ impl Plan {
                 and.apply(a, b)
             }),
         };
-        Some(reduced)
+        reduced
     }
 }
 
@@ -891,8 +897,10 @@ fn pair_cos(
     plan: &Plan,
     scratch: &mut Scratch,
     and: impl Fn(f64, f64) -> f64,
-) -> Reduced {
-    const MAX_CELLS: usize = MAX_TERMS * MAX_TERMS;
+) -> Option<Reduced> {
+    // Most fired cells kept on the stack; more (wide, overlapping terms) take the general
+    // path.
+    const MAX_CELLS: usize = 16;
     let PairGrades {
         lo: mu_lo,
         hi: mu_hi,
@@ -914,7 +922,10 @@ fn pair_cos(
             let hi = and(mu_hi[0][t0], mu_hi[1][t1]);
             let weight = table.weight[cell];
             let hi_w = weight * hi;
-            if hi_w != 0.0 && n < MAX_CELLS {
+            if hi_w != 0.0 {
+                if n == MAX_CELLS {
+                    return None;
+                }
                 cells[n] = cell as u32;
                 w_lo[n] = weight * ordered_lower(Interval::new(lo, hi));
                 w_hi[n] = hi_w;
@@ -924,7 +935,7 @@ fn pair_cos(
         }
     }
     if !fired {
-        return super::infer::nan_reduced();
+        return Some(super::infer::nan_reduced());
     }
     // The point reducers need no sorting: their sums run in rule order, as in
     // `center_of_sets` (the points it keeps besides these add exact zeros).
@@ -935,7 +946,7 @@ fn pair_cos(
         c_hi[k] = cos.right_c[cells[k] as usize];
     }
     if let Some(reduced) = reducer.reduce_unsorted(&c_lo[..n], &c_hi[..n], &w_lo[..n], &w_hi[..n]) {
-        return reduced;
+        return Some(reduced);
     }
     // Kept points in each sorted order: insertion sort of the few fired cells by rank.
     let mut order = [0u8; MAX_CELLS];
@@ -984,5 +995,9 @@ fn pair_cos(
         right_lo: &right_lo[..n],
         right_hi: &right_hi[..n],
     });
-    super::infer::full_switches(reduced, &kept_left[..n], &kept_right[..n])
+    Some(super::infer::full_switches(
+        reduced,
+        &kept_left[..n],
+        &kept_right[..n],
+    ))
 }
