@@ -765,7 +765,7 @@ impl Plan {
         if !reducer.ignores_unfired() {
             return None;
         }
-        let reduced = match and {
+        match and {
             TNorm::Product => pair_cos(table, pair, cos, *reducer, self, scratch, |a, b| a * b),
             TNorm::Minimum => pair_cos(
                 table,
@@ -779,8 +779,7 @@ impl Plan {
             and => pair_cos(table, pair, cos, *reducer, self, scratch, |a, b| {
                 and.apply(a, b)
             }),
-        };
-        reduced
+        }
     }
 }
 
