@@ -1042,7 +1042,7 @@ fn triangle(x: &Lane, a: f64, b: f64, c: f64, t: &mut Lane) {
 /// `1 / d` when it is exact and dividing by `d` equals multiplying by it for every
 /// numerator: `d` a normal power of two whose reciprocal is normal too.
 #[inline]
-fn exact_reciprocal(d: f64) -> Option<f64> {
+pub(crate) fn exact_reciprocal(d: f64) -> Option<f64> {
     let normal = |v: f64| v.is_normal() && v > 0.0;
     let is_power_of_two = |v: f64| v.to_bits() & ((1u64 << 52) - 1) == 0;
     let r = 1.0 / d;

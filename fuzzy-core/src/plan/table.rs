@@ -89,6 +89,8 @@ enum Grade {
         c: f64,
         height: f64,
         lower: LowerHeight,
+        /// `1 / (b - a)` and `1 / (c - b)` when both are exact (see [`Slopes`]).
+        slopes: Slopes,
     },
     Trapezoid {
         a: f64,
@@ -97,10 +99,18 @@ enum Grade {
         d: f64,
         height: f64,
         lower: LowerHeight,
+        /// `1 / (b - a)` and `1 / (d - c)` when both are exact.
+        slopes: Slopes,
     },
     /// Any other term: [`Plan::grade`].
     General,
 }
+
+/// The reciprocals of a shape's two slope widths, when both widths are powers of two whose
+/// reciprocals are exact: then `num / den == num * (1 / den)` for every numerator (the same
+/// real number, rounded once), so a multiplication replaces the division, bit for bit.
+/// Uniform partitions of width 2^k (the paper's) have them.
+type Slopes = Option<[f64; 2]>;
 
 /// The lower function of an inlined grade.
 #[derive(Clone, Copy, Debug)]
@@ -326,6 +336,11 @@ fn grade_of(mf: &IntervalMf, kind: SystemType) -> Grade {
         }
         _ => return Grade::General,
     };
+    let slopes = |rise: f64, fall: f64| {
+        crate::batch::exact_reciprocal(rise)
+            .zip(crate::batch::exact_reciprocal(fall))
+            .map(|(up, down)| [up, down])
+    };
     match *upper.shape() {
         Shape::Triangle { a, b, c } => Grade::Triangle {
             a,
@@ -333,6 +348,7 @@ fn grade_of(mf: &IntervalMf, kind: SystemType) -> Grade {
             c,
             height,
             lower,
+            slopes: slopes(b - a, c - b),
         },
         Shape::Trapezoid { a, b, c, d } => Grade::Trapezoid {
             a,
@@ -341,6 +357,7 @@ fn grade_of(mf: &IntervalMf, kind: SystemType) -> Grade {
             d,
             height,
             lower,
+            slopes: slopes(b - a, d - c),
         },
         _ => Grade::General,
     }
@@ -384,16 +401,18 @@ fn weighted_of(plan: &Plan, output: &OutputPlan) -> Option<WeightedTable> {
 /// of the peak x falls on is a coin toss for a controller): the same division, so the
 /// same bits.
 #[inline(always)]
-fn triangle_select(a: f64, b: f64, c: f64, x: f64) -> f64 {
+fn triangle_select(a: f64, b: f64, c: f64, slopes: Slopes, x: f64) -> f64 {
     let rising = x < b;
     let num = if rising { x - a } else { c - x };
-    let den = if rising { b - a } else { c - b };
     let shoulder = if rising {
         a == f64::NEG_INFINITY
     } else {
         c == f64::INFINITY
     };
-    let v = num / den;
+    let v = match slopes {
+        Some([up, down]) => num * if rising { up } else { down },
+        None => num / if rising { b - a } else { c - b },
+    };
     let v = if shoulder || x == b { 1.0 } else { v };
     if x < a || x > c {
         0.0
@@ -404,16 +423,18 @@ fn triangle_select(a: f64, b: f64, c: f64, x: f64) -> f64 {
 
 /// `mf.rs`'s unit trapezoid at a non-NaN `x`, with selects (see [`triangle_select`]).
 #[inline(always)]
-fn trapezoid_select(a: f64, b: f64, c: f64, d: f64, x: f64) -> f64 {
+fn trapezoid_select(a: f64, b: f64, c: f64, d: f64, slopes: Slopes, x: f64) -> f64 {
     let rising = x < b;
     let num = if rising { x - a } else { d - x };
-    let den = if rising { b - a } else { d - c };
     let one = if rising {
         a == f64::NEG_INFINITY
     } else {
         x <= c || d == f64::INFINITY
     };
-    let v = num / den;
+    let v = match slopes {
+        Some([up, down]) => num * if rising { up } else { down },
+        None => num / if rising { b - a } else { d - c },
+    };
     let v = if one { 1.0 } else { v };
     if x < a || x > d {
         0.0
@@ -615,7 +636,8 @@ impl Plan {
                 c,
                 height,
                 lower,
-            } => (triangle_select(a, b, c, x), height, lower),
+                slopes,
+            } => (triangle_select(a, b, c, slopes, x), height, lower),
             Grade::Trapezoid {
                 a,
                 b,
@@ -623,7 +645,8 @@ impl Plan {
                 d,
                 height,
                 lower,
-            } => (trapezoid_select(a, b, c, d, x), height, lower),
+                slopes,
+            } => (trapezoid_select(a, b, c, d, slopes, x), height, lower),
             Grade::General => return self.grade(slot, x),
         };
         let upper = height * unit;
