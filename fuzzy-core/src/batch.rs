@@ -54,6 +54,9 @@ pub const PARALLEL_THRESHOLD: usize = 16 * 1024;
 
 type Lane = [f64; LANES];
 
+/// Lanes per register-resident group in the rule-table kernels.
+const GROUP: usize = 8;
+
 const ZERO: Lane = [0.0; LANES];
 
 /// Working memory of [`Plan::eval_batch`], sized for one plan and reused across calls so that
@@ -446,24 +449,24 @@ impl Plan {
                     .as_ref()
                     .and_then(|t| t.fused_weighted())
                     .map_or(&[][..], |(v, _)| v);
+                // Groups of lanes small enough for the sums to stay in registers across
+                // the cells (1 * x = x exactly, so unit weights need no special case).
                 let (mut sum_w, mut sum_wz) = (ZERO, ZERO);
-                for (cell, s0, s1) in cells {
-                    let (a, b) = (&scratch.mu_hi[s0], &scratch.mu_hi[s1]);
-                    let (weight, v) = (weights[cell], value[cell]);
-                    // 1 * x = x exactly: skip the common case.
-                    if weight == 1.0 {
-                        for l in 0..LANES {
-                            let g = a[l] * b[l];
-                            sum_w[l] += g;
-                            sum_wz[l] += g * v;
-                        }
-                    } else {
-                        for l in 0..LANES {
+                for group in (0..LANES).step_by(GROUP) {
+                    let lanes = group..group + GROUP;
+                    let (mut w_sum, mut wz_sum) = ([0.0; GROUP], [0.0; GROUP]);
+                    for (cell, s0, s1) in cells.clone() {
+                        let a = &scratch.mu_hi[s0][lanes.clone()];
+                        let b = &scratch.mu_hi[s1][lanes.clone()];
+                        let (weight, v) = (weights[cell], value[cell]);
+                        for l in 0..GROUP {
                             let g = weight * (a[l] * b[l]);
-                            sum_w[l] += g;
-                            sum_wz[l] += g * v;
+                            w_sum[l] += g;
+                            wz_sum[l] += g * v;
                         }
                     }
+                    sum_w[lanes.clone()].copy_from_slice(&w_sum);
+                    sum_wz[lanes].copy_from_slice(&wz_sum);
                 }
                 for l in 0..LANES {
                     let v = if weighted_sum {
@@ -487,28 +490,34 @@ impl Plan {
                     hi_sum: ZERO,
                     fired: [1; LANES],
                 };
-                for (cell, s0, s1) in cells {
-                    let (weight, m) = (weights[cell], cos.mid[layout.first_rule + cell]);
-                    let (a_lo, b_lo) = (&scratch.mu_lo[s0], &scratch.mu_lo[s1]);
-                    let (a_hi, b_hi) = (&scratch.mu_hi[s0], &scratch.mu_hi[s1]);
-                    let mut add = |l: usize, w_lo: f64, w_hi: f64| {
-                        sums.lo_c[l] += w_lo * m;
-                        sums.lo_sum[l] += w_lo;
-                        sums.hi_c[l] += w_hi * m;
-                        sums.hi_sum[l] += w_hi;
-                    };
-                    // `ordered_lower` in plan.rs, then the weight (1 * x = x exactly).
-                    if weight == 1.0 {
-                        for l in 0..LANES {
+                for group in (0..LANES).step_by(GROUP) {
+                    let lanes = group..group + GROUP;
+                    let mut acc = [[0.0; GROUP]; 4];
+                    for (cell, s0, s1) in cells.clone() {
+                        let (weight, m) = (weights[cell], cos.mid[layout.first_rule + cell]);
+                        let (a_lo, b_lo) = (
+                            &scratch.mu_lo[s0][lanes.clone()],
+                            &scratch.mu_lo[s1][lanes.clone()],
+                        );
+                        let (a_hi, b_hi) = (
+                            &scratch.mu_hi[s0][lanes.clone()],
+                            &scratch.mu_hi[s1][lanes.clone()],
+                        );
+                        for l in 0..GROUP {
                             let (lo, hi) = (a_lo[l] * b_lo[l], a_hi[l] * b_hi[l]);
-                            add(l, if lo > hi { hi } else { lo }, hi);
-                        }
-                    } else {
-                        for l in 0..LANES {
-                            let (lo, hi) = (a_lo[l] * b_lo[l], a_hi[l] * b_hi[l]);
-                            add(l, weight * if lo > hi { hi } else { lo }, weight * hi);
+                            // `ordered_lower` in plan.rs, then the weight.
+                            let w_lo = weight * if lo > hi { hi } else { lo };
+                            let w_hi = weight * hi;
+                            acc[0][l] += w_lo * m;
+                            acc[1][l] += w_lo;
+                            acc[2][l] += w_hi * m;
+                            acc[3][l] += w_hi;
                         }
                     }
+                    sums.lo_c[lanes.clone()].copy_from_slice(&acc[0]);
+                    sums.lo_sum[lanes.clone()].copy_from_slice(&acc[1]);
+                    sums.hi_c[lanes.clone()].copy_from_slice(&acc[2]);
+                    sums.hi_sum[lanes].copy_from_slice(&acc[3]);
                 }
                 y = match bmm {
                     Some((m, n)) => sums.bmm(m, n),
@@ -585,8 +594,12 @@ impl Plan {
         for (input_idx, (plan, column)) in self.inputs.iter().zip(inputs).enumerate() {
             let column = &column[start..start + len];
             let x = &mut scratch.x[input_idx];
-            for l in 0..LANES {
-                x[l] = column[l.min(len - 1)];
+            if len == LANES {
+                x.copy_from_slice(column);
+            } else {
+                for l in 0..LANES {
+                    x[l] = column[l.min(len - 1)];
+                }
             }
             let (min, max) = (plan.min, plan.max);
             let error = plan.out_of_range == OutOfRange::Error;
