@@ -166,6 +166,9 @@ pub(crate) struct Link {
     pub(crate) implication: TNorm,
     /// Offset of the sampled implied set in `set_lo`/`set_hi` (Mamdani only).
     pub(crate) set: u32,
+    /// Samples `span.0..span.1` of the set hold every non-zero grade (Mamdani only):
+    /// aggregation skips the rest, where `S(agg, I(w, 0)) = agg` for every norm.
+    pub(crate) span: (u32, u32),
     /// Range in `Plan::link_hedges` of the hedges on this link's strength (Sugeno and
     /// Tsukamoto; empty for Mamdani links, whose hedges are sampled into the set).
     pub(crate) hedges: (u32, u32),

@@ -108,10 +108,10 @@ impl Compiler {
             for block in system.blocks() {
                 for rule in &block.rules {
                     for consequent in rule.consequents.iter().filter(|c| c.output.0 == output_idx) {
-                        let set = if method == OutputMethod::Mamdani {
+                        let (set, span) = if method == OutputMethod::Mamdani {
                             self.sample_set(output, consequent.term.0, &consequent.hedges)
                         } else {
-                            0
+                            (0, (0, 0))
                         };
                         // Mamdani hedges are in the sampled set; the others hedge the
                         // strength.
@@ -124,6 +124,7 @@ impl Compiler {
                             term: consequent.term.0 as u32,
                             implication: block.implication,
                             set,
+                            span,
                             hedges: (hedges_start, self.link_hedges.len() as u32),
                         });
                     }
@@ -357,7 +358,14 @@ impl Compiler {
     }
 
     /// Samples output term `term` (with hedges) on the output's grid; returns its offset.
-    fn sample_set(&mut self, output: &crate::system::Output, term: usize, hedges: &[Hedge]) -> u32 {
+    /// Samples a Mamdani term's implied set (with its hedges) onto the output's grid:
+    /// its offset in `set_lo`/`set_hi`, and the span of samples where it is not 0.
+    fn sample_set(
+        &mut self,
+        output: &crate::system::Output,
+        term: usize,
+        hedges: &[Hedge],
+    ) -> (u32, (u32, u32)) {
         let OutputSet::Set(mf) = &output.terms()[term].set else {
             unreachable!("Mamdani outputs have fuzzy-set terms")
         };
@@ -370,7 +378,17 @@ impl Compiler {
             self.set_lo.push(grade.lower);
             self.set_hi.push(grade.upper);
         }
-        offset
+        let (lo, hi) = (
+            &self.set_lo[offset as usize..],
+            &self.set_hi[offset as usize..],
+        );
+        let nonzero = |k: &usize| lo[*k] != 0.0 || hi[*k] != 0.0;
+        let n = hi.len();
+        let span = match ((0..n).find(nonzero), (0..n).rev().find(nonzero)) {
+            (Some(first), Some(last)) => (first as u32, last as u32 + 1),
+            _ => (0, 0),
+        };
+        (offset, span)
     }
 
     /// Sort orders of centre-of-sets points by left and by right consequent end.

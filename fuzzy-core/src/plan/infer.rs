@@ -48,13 +48,16 @@ impl Plan {
                         continue;
                     }
                     fired = true;
-                    let set = link.set as usize..link.set as usize + n;
+                    // Only the samples where the set is not 0: elsewhere I(w, 0) = 0 and
+                    // S(agg, 0) = agg for every norm.
+                    let (first, end) = (link.span.0 as usize, link.span.1 as usize);
+                    let set = link.set as usize + first..link.set as usize + end;
                     aggregate(
                         *aggregation,
                         link.implication,
                         w_hi,
                         &self.set_hi[set.clone()],
-                        agg_hi,
+                        &mut agg_hi[first..end],
                     );
                     if self.kind == SystemType::Interval2 {
                         aggregate(
@@ -62,7 +65,7 @@ impl Plan {
                             link.implication,
                             w_lo,
                             &self.set_lo[set],
-                            agg_lo,
+                            &mut agg_lo[first..end],
                         );
                     }
                 }
