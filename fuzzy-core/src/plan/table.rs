@@ -62,6 +62,22 @@ struct CosTable {
     right_c: Vec<f64>,
 }
 
+impl Axis {
+    /// The run `lo..hi` of terms whose support holds `x`. Both ends are ascending, so the
+    /// counts are the partition points (no branches).
+    #[inline(always)]
+    fn active(&self, x: f64) -> (usize, usize) {
+        let lo = self.hi.iter().map(|&hi| usize::from(hi < x)).sum::<usize>();
+        let hi = self
+            .lo
+            .iter()
+            .map(|&lo| usize::from(lo <= x))
+            .sum::<usize>();
+        let lo = lo.min(MAX_TERMS);
+        (lo, hi.clamp(lo, MAX_TERMS))
+    }
+}
+
 /// Most terms per input of a [`Table::pair`].
 const MAX_TERMS: usize = 8;
 
@@ -709,15 +725,7 @@ impl Plan {
                 scratch.mu_hi[base + term as usize] = 0.0;
             }
             let x = scratch.x[axis.input];
-            // Both ends ascending: the counts are the partition points.
-            let lo = axis.hi.iter().map(|&hi| usize::from(hi < x)).sum::<usize>();
-            let hi = axis
-                .lo
-                .iter()
-                .map(|&lo| usize::from(lo <= x))
-                .sum::<usize>();
-            let lo = lo.min(MAX_TERMS);
-            let hi = hi.clamp(lo, MAX_TERMS);
+            let (lo, hi) = axis.active(x);
             for term in lo..hi {
                 let grade = self.table_grade(axis.grade[term], base + term, x);
                 mu_lo[pos][term] = grade.lower;
@@ -826,15 +834,7 @@ fn pair_grades(plan: &Plan, pair: &[Axis; 2], x: &[f64]) -> PairGrades {
     };
     for (pos, axis) in pair.iter().enumerate() {
         let x = x[axis.input];
-        // Both ends ascending: the counts are the partition points.
-        let lo = axis.hi.iter().map(|&hi| usize::from(hi < x)).sum::<usize>();
-        let hi = axis
-            .lo
-            .iter()
-            .map(|&lo| usize::from(lo <= x))
-            .sum::<usize>();
-        let lo = lo.min(MAX_TERMS);
-        let hi = hi.clamp(lo, MAX_TERMS);
+        let (lo, hi) = axis.active(x);
         for term in lo..hi {
             let grade = plan.table_grade(axis.grade[term], axis.base + term, x);
             g.lo[pos][term] = grade.lower;
@@ -862,15 +862,8 @@ fn pair_sums(
     let mut count = [0usize; 2];
     for (pos, axis) in pair.iter().enumerate() {
         let x = scratch.x[axis.input];
-        // Both ends ascending: the counts are the partition points.
-        let lo = axis.hi.iter().map(|&hi| usize::from(hi < x)).sum::<usize>();
-        let hi = axis
-            .lo
-            .iter()
-            .map(|&lo| usize::from(lo <= x))
-            .sum::<usize>();
-        let lo = lo.min(MAX_TERMS);
-        let n = hi.clamp(lo, MAX_TERMS) - lo;
+        let (lo, hi) = axis.active(x);
+        let n = hi - lo;
         for (k, grade) in mu[pos][..n].iter_mut().enumerate() {
             let term = lo + k;
             *grade = plan

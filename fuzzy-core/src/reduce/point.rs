@@ -72,10 +72,7 @@ fn midpoint_sums(firings: &SortedFirings<'_>) -> (f64, f64, f64, f64) {
 /// centroid is halved in numerator and denominator alike, so it is the upper centroid.
 pub(super) fn nie_tan(firings: &SortedFirings<'_>) -> f64 {
     let (lo_c, lo_sum, hi_c, hi_sum) = midpoint_sums(firings);
-    if !(hi_sum > 0.0) {
-        return f64::NAN;
-    }
-    (lo_c + hi_c) / (lo_sum + hi_sum)
+    nie_tan_of([lo_c, lo_sum, hi_c, hi_sum])
 }
 
 /// Biglarbegian, Melek & Mendel (2010), "On the stability of interval type-2 TSK fuzzy
@@ -87,12 +84,7 @@ pub(super) fn nie_tan(firings: &SortedFirings<'_>) -> f64 {
 /// output lies within `[min c, max c]`.
 pub(super) fn bmm(firings: &SortedFirings<'_>, m: f64, n: f64) -> f64 {
     let (lo_c, lo_sum, hi_c, hi_sum) = midpoint_sums(firings);
-    if !(hi_sum > 0.0) || lo_sum.is_nan() {
-        return f64::NAN;
-    }
-    let upper = hi_c / hi_sum;
-    let lower = if lo_sum > 0.0 { lo_c / lo_sum } else { upper };
-    m * lower + n * upper
+    bmm_of([lo_c, lo_sum, hi_c, hi_sum], m, n)
 }
 
 /// Li et al.'s extension of BMM to interval consequents: `y = m sum lo c_l / sum lo + n
@@ -109,12 +101,7 @@ pub(super) fn lbmm(firings: &SortedFirings<'_>, m: f64, n: f64) -> f64 {
         hi_c += hi * c;
         hi_sum += hi;
     }
-    if !(hi_sum > 0.0) || lo_sum.is_nan() {
-        return f64::NAN;
-    }
-    let upper = hi_c / hi_sum;
-    let lower = if lo_sum > 0.0 { lo_c / lo_sum } else { upper };
-    m * lower + n * upper
+    bmm_of([lo_c, lo_sum, hi_c, hi_sum], m, n)
 }
 
 /// The sums of the point reducers over points in any order: point `i` has the consequent
@@ -133,7 +120,7 @@ pub(crate) fn unsorted_sums(c_lo: &[f64], c_hi: &[f64], lo: &[f64], hi: &[f64]) 
     sums
 }
 
-/// Nie-Tan from [`unsorted_sums`].
+/// Nie-Tan from the sums `(sum lo c, sum lo, sum hi c, sum hi)`.
 #[inline]
 pub(crate) fn nie_tan_of([lo_c, lo_sum, hi_c, hi_sum]: [f64; 4]) -> f64 {
     if !(hi_sum > 0.0) {
@@ -142,7 +129,8 @@ pub(crate) fn nie_tan_of([lo_c, lo_sum, hi_c, hi_sum]: [f64; 4]) -> f64 {
     (lo_c + hi_c) / (lo_sum + hi_sum)
 }
 
-/// BMM from [`unsorted_sums`].
+/// BMM from the sums `(sum lo c, sum lo, sum hi c, sum hi)` ([`unsorted_sums`] or the
+/// sorted forms).
 #[inline]
 pub(crate) fn bmm_of([lo_c, lo_sum, hi_c, hi_sum]: [f64; 4], m: f64, n: f64) -> f64 {
     if !(hi_sum > 0.0) || lo_sum.is_nan() {
@@ -170,10 +158,5 @@ pub(crate) fn lbmm_unsorted(
         hi_c += hi * ch;
         hi_sum += hi;
     }
-    if !(hi_sum > 0.0) || lo_sum.is_nan() {
-        return f64::NAN;
-    }
-    let upper = hi_c / hi_sum;
-    let lower = if lo_sum > 0.0 { lo_c / lo_sum } else { upper };
-    m * lower + n * upper
+    bmm_of([lo_c, lo_sum, hi_c, hi_sum], m, n)
 }
