@@ -268,30 +268,25 @@ impl Plan {
         let compact = reducer.ignores_unfired();
         let [left_c, left_lo, left_hi, right_c, right_lo, right_hi] = &mut scratch.sorted;
         let (kept_left, kept_right) = (&mut scratch.kept_left, &mut scratch.kept_right);
-        let mut m = 0;
-        for (k, &p) in left.iter().enumerate() {
-            let hi = scratch.agg_hi[p as usize];
-            if compact && hi == 0.0 {
-                continue;
-            }
-            left_c[m] = scratch.c_lo[p as usize];
-            left_lo[m] = scratch.agg_lo[p as usize];
-            left_hi[m] = hi;
-            kept_left[m] = k as u32;
-            m += 1;
-        }
-        let mut m = 0;
-        for (k, &p) in right.iter().enumerate() {
-            let hi = scratch.agg_hi[p as usize];
-            if compact && hi == 0.0 {
-                continue;
-            }
-            right_c[m] = scratch.c_hi[p as usize];
-            right_lo[m] = scratch.agg_lo[p as usize];
-            right_hi[m] = hi;
-            kept_right[m] = k as u32;
-            m += 1;
-        }
+        let (lo, hi) = (&scratch.agg_lo, &scratch.agg_hi);
+        let m = gather(
+            left,
+            &scratch.c_lo,
+            lo,
+            hi,
+            compact,
+            [left_c, left_lo, left_hi],
+            kept_left,
+        );
+        gather(
+            right,
+            &scratch.c_hi,
+            lo,
+            hi,
+            compact,
+            [right_c, right_lo, right_hi],
+            kept_right,
+        );
         let reduced = reducer.reduce(&SortedFirings {
             left_c: &left_c[..m],
             left_lo: &left_lo[..m],
@@ -302,6 +297,35 @@ impl Plan {
         });
         full_switches(reduced, &kept_left[..m], &kept_right[..m])
     }
+}
+
+/// Gathers points in `order` into `out` = (consequents, lower, upper grades), leaving out
+/// the unfired ones when `compact`; `kept` gets each kept point's index in `order`.
+/// Returns how many were kept.
+#[inline]
+fn gather(
+    order: &[u32],
+    c: &[f64],
+    lo: &[f64],
+    hi: &[f64],
+    compact: bool,
+    out: [&mut Vec<f64>; 3],
+    kept: &mut [u32],
+) -> usize {
+    let [out_c, out_lo, out_hi] = out;
+    let mut m = 0;
+    for (k, &p) in order.iter().enumerate() {
+        let p = p as usize;
+        if compact && hi[p] == 0.0 {
+            continue;
+        }
+        out_c[m] = c[p];
+        out_lo[m] = lo[p];
+        out_hi[m] = hi[p];
+        kept[m] = k as u32;
+        m += 1;
+    }
+    m
 }
 
 /// A reduction over kept points with its switch points as indices of all the points.
