@@ -13,6 +13,7 @@ use crate::it2::Lower;
 use crate::mf::Shape;
 use crate::norm::TNorm;
 use crate::reduce::SortedFirings;
+use alloc::vec;
 
 /// Most inputs a table is built for (the odometer lives on the stack).
 const MAX_INPUTS: usize = 8;
