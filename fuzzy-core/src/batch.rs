@@ -888,8 +888,9 @@ impl Plan {
                         sum_wz[l] += if fired { g * v } else { 0.0 };
                     }
                 }
-                crate::plan::Consequent::Formula(_) => {
-                    unreachable!("outputs with formulas are inferred point by point")
+                crate::plan::Consequent::Formula(_)
+                | crate::plan::Consequent::IntervalLinear(_) => {
+                    unreachable!("outputs with formulas are inferred point by point; interval linear consequents are IT2")
                 }
                 crate::plan::Consequent::Linear(linear) => {
                     for l in 0..LANES {
@@ -922,6 +923,12 @@ impl Plan {
     /// Outputs without a lane kernel: [`Plan::infer`] on each lane.
     fn infer_per_point(&self, scratch: &mut BatchScratch) {
         for l in 0..LANES {
+            // A NaN input refuses the point (`policies` writes NaN), as `try_eval` does
+            // before inference: input-dependent consequents would be NaN there, which
+            // the reducers' sorted points do not allow.
+            if scratch.x.iter().any(|x| x[l].is_nan()) {
+                continue;
+            }
             for (input_idx, x) in scratch.x.iter().enumerate() {
                 scratch.scalar.x[input_idx] = x[l];
             }

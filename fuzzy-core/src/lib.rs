@@ -111,6 +111,6 @@ pub use plan::{EvalError, Plan, Scratch};
 pub use reduce::{Reduced, SortedFirings, TypeReducer};
 pub use rule::{Activation, Antecedent, Comparison, Consequent, Rule, RuleBlock};
 pub use system::{
-    Input, InputTerm, Linear, NanInput, NoFire, OutOfRange, Output, OutputMethod, OutputSet,
-    OutputTerm, System, SystemType,
+    Input, InputTerm, IntervalLinear, Linear, NanInput, NoFire, OutOfRange, Output, OutputMethod,
+    OutputSet, OutputTerm, System, SystemType,
 };

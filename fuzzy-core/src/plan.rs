@@ -5,7 +5,8 @@
 //! list). Every rule's antecedent becomes a short postfix program over slots. Every
 //! `(rule, output)` conclusion becomes a *link*; each output owns a contiguous range of
 //! links. Mamdani outputs keep their implied sets sampled on the output grid, computed once
-//! here; Sugeno outputs with constant consequents keep their centre-of-sets sort orders.
+//! here; Sugeno outputs with constant consequents keep their centre-of-sets sort orders
+//! (input-dependent ones, linear, interval linear and formulas, are sorted per call).
 
 // `!(x > 0.0)` is deliberate: true for NaN, which `x <= 0.0` is not. Index loops walk
 // several arrays indexed alike.
@@ -33,7 +34,7 @@ use crate::it2::IntervalMf;
 use crate::norm::{Hedge, SNorm, TNorm};
 use crate::reduce::{Reduced, TypeReducer};
 use crate::rule::Activation;
-use crate::system::{Linear, NanInput, NoFire, OutOfRange, SystemType};
+use crate::system::{IntervalLinear, Linear, NanInput, NoFire, OutOfRange, SystemType};
 use alloc::vec::Vec;
 use core::ops::Range;
 
@@ -230,6 +231,8 @@ pub(crate) enum OutputKind {
 pub(crate) enum Consequent {
     Constant(Interval),
     Linear(Linear),
+    /// Interval type-2 systems only (checked when built).
+    IntervalLinear(IntervalLinear),
     Formula(Formula),
 }
 
@@ -241,6 +244,7 @@ impl Consequent {
         match self {
             Consequent::Constant(c) => *c,
             Consequent::Linear(linear) => Interval::point(linear.eval(x)),
+            Consequent::IntervalLinear(interval) => interval.eval(x),
             Consequent::Formula(formula) => Interval::point(formula.eval(
                 &FormulaVars {
                     inputs: x,

@@ -172,6 +172,41 @@ impl Linear {
     }
 }
 
+/// An interval of two linear functions of the inputs: an interval type-2 TSK consequent
+/// whose ends are `lower(x)` and `upper(x)` (the IT2-FLS toolbox's `'linear'` output terms,
+/// written as the two functions' coefficients one after the other).
+///
+/// The consequent at `x` is the interval between the two values: `[lower(x), upper(x)]`
+/// where `lower(x) <= upper(x)`, and the ends swapped where the functions cross (for
+/// example `[x, 2 x]` at a negative `x`), so that it is always an interval. The two
+/// functions are evaluated as written; this is not interval arithmetic on per-coefficient
+/// intervals (`[c_l, c_u] * x` would swap the coefficient's ends for a negative `x`
+/// coefficient by coefficient, which neither the toolbox nor this type does).
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct IntervalLinear {
+    /// The function giving the lower end (where it is the smaller of the two).
+    pub lower: Linear,
+    /// The function giving the upper end (where it is the larger of the two).
+    pub upper: Linear,
+}
+
+impl IntervalLinear {
+    /// The interval between `lower(inputs)` and `upper(inputs)`, ends in order.
+    #[inline]
+    #[must_use]
+    pub fn eval(&self, inputs: &[f64]) -> Interval {
+        let (a, b) = (self.lower.eval(inputs), self.upper.eval(inputs));
+        // A NaN end stays in place (NaN inputs never reach a consequent: they make the
+        // outputs NaN first).
+        if b < a {
+            Interval::new(b, a)
+        } else {
+            Interval::new(a, b)
+        }
+    }
+}
+
 /// What an output term stands for.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -183,6 +218,9 @@ pub enum OutputSet {
     Constant(Interval),
     /// A linear function of the inputs (TSK order 1).
     Linear(Linear),
+    /// An interval of two linear functions of the inputs (IT2 TSK order 1; interval
+    /// type-2 systems only).
+    IntervalLinear(IntervalLinear),
     /// A formula over the inputs, the outputs and the firing degree (fuzzylite's
     /// `Function` term; see [`crate::formula`]). A Sugeno consequent.
     Formula(Formula),
@@ -601,31 +639,14 @@ impl System {
                         return Err(type1_needs_type1_set(&output.name, &term.name));
                     }
                 }
-                OutputSet::Linear(linear) => {
-                    if linear.coefficients.len() != self.inputs.len() {
-                        return Err(BuildError::InvalidParameter {
-                            what: "linear",
-                            detail: format!(
-                                "term '{}' of output '{}' has {} coefficients for {} inputs",
-                                term.name,
-                                output.name,
-                                linear.coefficients.len(),
-                                self.inputs.len()
-                            ),
-                        });
+                OutputSet::IntervalLinear(interval) => {
+                    if self.kind == SystemType::Type1 {
+                        return Err(type1_needs_type1_set(&output.name, &term.name));
                     }
-                    if !linear.constant.is_finite()
-                        || linear.coefficients.iter().any(|c| !c.is_finite())
-                    {
-                        return Err(BuildError::InvalidParameter {
-                            what: "linear",
-                            detail: format!(
-                                "term '{}' of output '{}' has a non-finite coefficient",
-                                term.name, output.name
-                            ),
-                        });
-                    }
+                    self.check_linear(&interval.lower, output, term)?;
+                    self.check_linear(&interval.upper, output, term)?;
                 }
+                OutputSet::Linear(linear) => self.check_linear(linear, output, term)?,
                 OutputSet::Formula(formula) => {
                     let mut bad: Option<String> = None;
                     formula.expr().for_each_var(&mut |var| {
@@ -652,6 +673,31 @@ impl System {
                 }
                 OutputSet::Set(_) => {}
             }
+        }
+        Ok(())
+    }
+
+    fn check_linear(&self, linear: &Linear, output: &Output, term: &OutputTerm) -> Result<()> {
+        if linear.coefficients.len() != self.inputs.len() {
+            return Err(BuildError::InvalidParameter {
+                what: "linear",
+                detail: format!(
+                    "term '{}' of output '{}' has {} coefficients for {} inputs",
+                    term.name,
+                    output.name,
+                    linear.coefficients.len(),
+                    self.inputs.len()
+                ),
+            });
+        }
+        if !linear.constant.is_finite() || linear.coefficients.iter().any(|c| !c.is_finite()) {
+            return Err(BuildError::InvalidParameter {
+                what: "linear",
+                detail: format!(
+                    "term '{}' of output '{}' has a non-finite coefficient",
+                    term.name, output.name
+                ),
+            });
         }
         Ok(())
     }

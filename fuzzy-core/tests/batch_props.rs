@@ -222,11 +222,22 @@ fn random_system_of(seed: u64, pure_table: bool) -> Option<System> {
             (SystemType::Interval2, 1) => {
                 let mut output = Output::sugeno(format!("y{o}"), -1.0, 1.0);
                 for t in 0..n_terms {
-                    let (a, b) = (rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
-                    output = output.with_term(
-                        format!("t{t}"),
-                        OutputSet::Constant(Interval::new(a.min(b), a.max(b))),
-                    );
+                    // Interval linear consequents (input-dependent, sorted per call, no
+                    // lane kernel) next to interval constants.
+                    let set = if rng.chance(0.3) {
+                        let mut line = || Linear {
+                            coefficients: inputs.iter().map(|_| rng.range(-1.0, 1.0)).collect(),
+                            constant: rng.range(-0.5, 0.5),
+                        };
+                        OutputSet::IntervalLinear(IntervalLinear {
+                            lower: line(),
+                            upper: line(),
+                        })
+                    } else {
+                        let (a, b) = (rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+                        OutputSet::Constant(Interval::new(a.min(b), a.max(b)))
+                    };
+                    output = output.with_term(format!("t{t}"), set);
                 }
                 output
             }

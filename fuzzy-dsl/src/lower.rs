@@ -14,8 +14,9 @@ use fuzzy_core::mf::Shape;
 use fuzzy_core::Formula;
 use fuzzy_core::{
     Activation, BuildError, Comparison, Consequent, Defuzzifier, Hedge, Input, InputId,
-    Integration, Interval, IntervalMf, Linear, Mf, NanInput, NoFire, OutOfRange, Output, OutputId,
-    OutputSet, RuleBlock, SNorm, SamplePoints, System, SystemType, TNorm, TermId, TypeReducer,
+    Integration, Interval, IntervalLinear, IntervalMf, Linear, Mf, NanInput, NoFire, OutOfRange,
+    Output, OutputId, OutputSet, RuleBlock, SNorm, SamplePoints, System, SystemType, TNorm, TermId,
+    TypeReducer,
 };
 
 use crate::ast::{
@@ -770,6 +771,49 @@ impl Lowerer<'_> {
                 None
             }
         }
+    }
+
+    /// True when `expr` names an input (it is then a linear function, not a number).
+    fn reads_input(&self, expr: &Expr) -> bool {
+        match expr {
+            Expr::Number(_) => false,
+            Expr::Name(ident) => self.input_names.contains(&ident.name),
+            Expr::Neg { operand, .. } => self.reads_input(operand),
+            Expr::Binary { lhs, rhs, .. } => self.reads_input(lhs) || self.reads_input(rhs),
+        }
+    }
+
+    /// `[lower, upper]` with ends linear in the inputs: an IT2 interval linear consequent.
+    fn interval_linear(
+        &mut self,
+        lo: &Expr,
+        hi: &Expr,
+        span: Span,
+        kind: SystemType,
+    ) -> Option<OutputSet> {
+        let lower = self.linear(lo);
+        let upper = self.linear(hi);
+        let ((lower, _), (upper, _)) = (lower?, upper?);
+        for (end, linear) in [(lo, &lower), (hi, &upper)] {
+            if !(linear.constant.is_finite() && linear.coefficients.iter().all(|c| c.is_finite())) {
+                self.error(
+                    end.span(),
+                    "the coefficients of a linear end must be finite",
+                );
+                return None;
+            }
+        }
+        if kind == SystemType::Type1 {
+            let diagnostic = self
+                .diag(
+                    span,
+                    "an interval linear consequent needs an interval type-2 system",
+                )
+                .with_hint("set `type = interval2` in the system block");
+            self.push(diagnostic);
+            return None;
+        }
+        Some(OutputSet::IntervalLinear(IntervalLinear { lower, upper }))
     }
 
     fn linear(&mut self, expr: &Expr) -> Option<(Linear, bool)> {
@@ -1560,6 +1604,11 @@ impl Lowerer<'_> {
                     }
                 }),
                 TermBody::Formula { text, span } => self.formula(text, *span, kind),
+                TermBody::Interval { lo, hi, span }
+                    if self.reads_input(lo) || self.reads_input(hi) =>
+                {
+                    self.interval_linear(lo, hi, *span, kind)
+                }
                 TermBody::Interval { lo, hi, span } => {
                     let lo = self.finite(lo, "the lower end");
                     let hi = self.finite(hi, "the upper end");
@@ -3013,6 +3062,52 @@ mod tests {
             Defuzzifier::WeightedAverage
         );
         assert_eq!(system.outputs()[0].aggregation, None);
+    }
+
+    #[test]
+    fn interval_ends_linear_in_the_inputs_are_interval_linear_consequents() {
+        let source = "let k = 2\ninput a in [-1, 1] { A = tri(-1, 0, 1) }\ninput b in [-1, 1] { B = tri(-1, 0, 1) }\n\
+                      output y in [-9, 9] { L = [a - b, k*a + 0.5]  M = [0, b]  C = [-1, k] }";
+        let system = load(source, &[]);
+        assert_eq!(system.kind(), SystemType::Interval2);
+        let terms = system.outputs()[0].terms();
+        let line = |coefficients: [f64; 2], constant| Linear {
+            coefficients: coefficients.to_vec(),
+            constant,
+        };
+        assert_eq!(
+            terms[0].set,
+            OutputSet::IntervalLinear(IntervalLinear {
+                lower: line([1.0, -1.0], 0.0),
+                upper: line([2.0, 0.0], 0.5),
+            })
+        );
+        // One end constant: still a function of the inputs.
+        assert_eq!(
+            terms[1].set,
+            OutputSet::IntervalLinear(IntervalLinear {
+                lower: line([0.0, 0.0], 0.0),
+                upper: line([0.0, 1.0], 0.0),
+            })
+        );
+        assert_eq!(terms[2].set, OutputSet::Constant(Interval::new(-1.0, 2.0)));
+    }
+
+    #[test]
+    fn interval_linear_consequents_need_an_it2_system_and_linear_ends() {
+        let type1 = errors(
+            "system { type = type1 }\ninput a in [0, 1] { A = tri(0, 0, 1) }\n\
+             output y in [0, 1] { L = [a, 2*a] }",
+        );
+        assert!(
+            type1.contains("an interval linear consequent needs an interval type-2 system"),
+            "{type1}"
+        );
+        assert!(type1.contains(":3:"), "{type1}");
+        let product =
+            errors("input a in [0, 1] { A = tri(0, 0, 1) }\noutput y in [0, 1] { L = [a, a*a] }");
+        assert!(product.contains("not linear in the inputs"), "{product}");
+        assert!(product.contains("test.fz:2:30"), "{product}");
     }
 
     #[test]

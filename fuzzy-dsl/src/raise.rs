@@ -322,6 +322,13 @@ fn output_block(output: &Output, system: &System, inputs: &[&str]) -> Result<Var
                 span: Span::default(),
             },
             OutputSet::Linear(linear) => TermBody::Expr(linear_expr(linear, inputs)?),
+            // `[lower, upper]` with linear ends; lowering keeps a linear end linear even
+            // when its coefficients are all zero (`linear_expr` writes `0*x + k`).
+            OutputSet::IntervalLinear(interval) => TermBody::Interval {
+                lo: linear_expr(&interval.lower, inputs)?,
+                hi: linear_expr(&interval.upper, inputs)?,
+                span: Span::default(),
+            },
             OutputSet::Formula(formula) => TermBody::Formula {
                 text: formula_text(system, formula).map_err(|message| RaiseError {
                     message: format!(

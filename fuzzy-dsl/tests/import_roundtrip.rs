@@ -62,14 +62,12 @@ fn every_fis_round_trips_through_fis_and_json() {
 }
 
 #[test]
-fn every_t2fis_that_imports_round_trips() {
+fn every_t2fis_round_trips() {
     let mut n = 0;
     for path in files(&corpus().join("t2tb"), "t2fis") {
         let source = std::fs::read_to_string(&path).unwrap();
         let file = name(&path);
-        let Ok(system) = t2fis::read(&source, &file) else {
-            continue;
-        };
+        let system = t2fis::read(&source, &file).unwrap_or_else(|d| panic!("{d}"));
         let text = t2fis::write(&system).unwrap_or_else(|e| panic!("{file}: {e}"));
         let again =
             t2fis::read(&text, "again.t2fis").unwrap_or_else(|d| panic!("{file}: {d}\n{text}"));
@@ -78,10 +76,7 @@ fn every_t2fis_that_imports_round_trips() {
         assert_same_outputs(&system, &again, &file);
         n += 1;
     }
-    assert_eq!(
-        n, 9,
-        "every t2tb file but the two with interval linear consequents"
-    );
+    assert_eq!(n, 11, "every t2tb file");
 }
 
 #[test]

@@ -1,6 +1,5 @@
-//! Every `.t2fis` example of the IT2-FLS toolbox imports (but the two with interval
-//! linear consequents, which the engine lacks), evaluates, and agrees with a brute-force
-//! computation of the toolbox's own semantics.
+//! Every `.t2fis` example of the IT2-FLS toolbox imports, evaluates, and agrees with a
+//! brute-force computation of the toolbox's own semantics (`evalt2.m`, commit 9d95883).
 
 mod import_common;
 
@@ -15,27 +14,15 @@ fn read(file: &str) -> Result<fuzzy_core::System, fuzzy_dsl::Diagnostic> {
 }
 
 #[test]
-fn every_example_imports_but_the_interval_linear_ones() {
+fn every_example_imports() {
     let mut imported = Vec::new();
     for path in files(&corpus().join("t2tb"), "t2fis") {
         let file = name(&path);
-        match read(&file) {
-            Ok(system) => {
-                assert_eq!(system.kind(), SystemType::Interval2, "{file}");
-                imported.push(file);
-            }
-            Err(d) => {
-                // FIXME(engine): interval linear consequents (two linear functions).
-                assert!(
-                    ["ExampleFiles_WuTest2.t2fis", "ExampleFiles_test5.t2fis"]
-                        .contains(&file.as_str()),
-                    "{d}"
-                );
-                assert!(d.message.contains("interval linear consequents"), "{d}");
-            }
-        }
+        let system = read(&file).unwrap_or_else(|d| panic!("{d}"));
+        assert_eq!(system.kind(), SystemType::Interval2, "{file}");
+        imported.push(file);
     }
-    assert_eq!(imported.len(), 9, "{imported:?}");
+    assert_eq!(imported.len(), 11, "{imported:?}");
 }
 
 #[test]
@@ -69,12 +56,25 @@ fn heights_and_interval_constants_are_read() {
     );
 }
 
-/// The toolbox's evalt2 for a Sugeno system with interval constants: product firing
-/// intervals, then y = (y_l + y_r) / 2 with the exact (brute-force) Karnik-Mendel ends.
-fn brute_force(system: &fuzzy_core::System, x: &[f64]) -> f64 {
+/// A rule's consequent as `evalt2` computes it: `[lower, upper]` of an interval constant,
+/// or the two halves of a `linear` term evaluated as written (`C(n, 1)`, `C(n, 2)`), even
+/// when the first is above the second.
+fn toolbox_consequent(set: &OutputSet, x: &[f64]) -> (f64, f64) {
+    match set {
+        OutputSet::Constant(c) => (c.lower, c.upper),
+        OutputSet::Linear(l) => (l.eval(x), l.eval(x)),
+        OutputSet::IntervalLinear(l) => (l.lower.eval(x), l.upper.eval(x)),
+        other => panic!("not a toolbox consequent: {other:?}"),
+    }
+}
+
+/// A rule at a point: its firing interval and `evalt2`'s consequent ends.
+type RulePoint = ((f64, f64), (f64, f64));
+
+/// Product firing intervals and `evalt2`'s consequents of every rule at `x`.
+fn firings(system: &fuzzy_core::System, x: &[f64]) -> Vec<RulePoint> {
     let block = &system.blocks()[0];
-    let mut firing = Vec::new();
-    let mut consequents = Vec::new();
+    let mut out = Vec::new();
     for rule in &block.rules {
         let mut leaves = Vec::new();
         let mut stack = vec![&rule.antecedent];
@@ -95,26 +95,24 @@ fn brute_force(system: &fuzzy_core::System, x: &[f64]) -> f64 {
             lo *= g.lower;
             hi *= g.upper;
         }
-        firing.push((lo, hi));
-        let OutputSet::Constant(c) = system.outputs()[0].terms()[rule.consequents[0].term.0].set
-        else {
-            panic!("constant consequents")
-        };
-        consequents.push(c);
+        let set = &system.outputs()[0].terms()[rule.consequents[0].term.0].set;
+        out.push(((lo, hi), toolbox_consequent(set, x)));
     }
-    let n = firing.len();
+    out
+}
+
+/// `y = (y_l + y_r) / 2` with the exact (brute-force) Karnik-Mendel ends of `points`
+/// (firing interval, consequent ends), each end over every choice of firings.
+fn brute_force_km(points: &[RulePoint]) -> f64 {
+    let n = points.len();
     let (mut y_l, mut y_r) = (f64::INFINITY, f64::NEG_INFINITY);
     for mask in 0..(1u32 << n) {
         let (mut sw, mut swl, mut swr) = (0.0, 0.0, 0.0);
-        for k in 0..n {
-            let w = if mask & (1 << k) != 0 {
-                firing[k].1
-            } else {
-                firing[k].0
-            };
+        for (k, &((lo, hi), (c_l, c_r))) in points.iter().enumerate() {
+            let w = if mask & (1 << k) != 0 { hi } else { lo };
             sw += w;
-            swl += w * consequents[k].lower;
-            swr += w * consequents[k].upper;
+            swl += w * c_l;
+            swr += w * c_r;
         }
         if sw > 0.0 {
             y_l = y_l.min(swl / sw);
@@ -122,6 +120,135 @@ fn brute_force(system: &fuzzy_core::System, x: &[f64]) -> f64 {
         }
     }
     0.5 * (y_l + y_r)
+}
+
+/// The toolbox's brute-force Karnik-Mendel output at `x`.
+fn brute_force(system: &fuzzy_core::System, x: &[f64]) -> f64 {
+    brute_force_km(&firings(system, x))
+}
+
+/// `t2f_TR_NT`: midpoints weighted by the sums of the firing ends.
+fn toolbox_nie_tan(system: &fuzzy_core::System, x: &[f64]) -> f64 {
+    let (mut num, mut den) = (0.0, 0.0);
+    for ((lo, hi), (c_l, c_r)) in firings(system, x) {
+        num += 0.5 * (c_l + c_r) * (lo + hi);
+        den += lo + hi;
+    }
+    num / den
+}
+
+fn eval(plan: &fuzzy_core::Plan, scratch: &mut Scratch, x: &[f64]) -> f64 {
+    let mut out = [0.0];
+    plan.eval(x, scratch, &mut out);
+    out[0]
+}
+
+#[test]
+fn interval_linear_consequents_are_read_as_two_functions() {
+    let system = read("ExampleFiles_WuTest2.t2fis").unwrap();
+    // MF1='mf1':'linear',[2 0 0 1 -1 -1]: 2 x1 + 0 x2 + 0, then x1 - x2 - 1.
+    let OutputSet::IntervalLinear(l) = &system.outputs()[0].terms()[0].set else {
+        panic!("{:?}", system.outputs()[0].terms()[0].set)
+    };
+    assert_eq!(l.lower.coefficients, [2.0, 0.0]);
+    assert_eq!(l.lower.constant, 0.0);
+    assert_eq!(l.upper.coefficients, [1.0, -1.0]);
+    assert_eq!(l.upper.constant, -1.0);
+    // At (-1, 0.5) the first function (-2) is above the second (-2.5): ends swapped.
+    assert_eq!(l.eval(&[-1.0, 0.5]), Interval::new(-2.5, -2.0));
+    assert_eq!(l.eval(&[-1.0, -0.5]), Interval::new(-2.0, -1.5));
+    let system = read("ExampleFiles_test5.t2fis").unwrap();
+    // MF4='PM':'linear',[10 5 10 5 10 5 2 2] with three inputs.
+    let OutputSet::IntervalLinear(l) = &system.outputs()[0].terms()[3].set else {
+        panic!("{:?}", system.outputs()[0].terms()[3].set)
+    };
+    assert_eq!(l.lower.coefficients, [10.0, 5.0, 10.0]);
+    assert_eq!(l.lower.constant, 5.0);
+    assert_eq!(l.upper.coefficients, [10.0, 5.0, 2.0]);
+    assert_eq!(l.upper.constant, 2.0);
+}
+
+#[test]
+fn interval_linear_examples_agree_with_the_toolbox() {
+    // WuTest2 (Karnik-Mendel): where every consequent has its left end at or below its
+    // right end, the toolbox's numbers; where one crosses, the toolbox's numbers with
+    // that consequent's ends swapped (the documented deviation).
+    let system = read("ExampleFiles_WuTest2.t2fis").unwrap();
+    assert_eq!(system.outputs()[0].reducer, TypeReducer::KarnikMendel);
+    let plan = system.compile().unwrap();
+    let mut scratch = Scratch::new(&plan);
+    let (mut same, mut crossed) = (0, 0);
+    for p in points(&system, 400, 5) {
+        let got = eval(&plan, &mut scratch, &p);
+        let toolbox = firings(&system, &p);
+        if toolbox.iter().all(|(_, (c_l, c_r))| c_l <= c_r) {
+            same += 1;
+            let expected = brute_force_km(&toolbox);
+            assert!(
+                (got - expected).abs() < 1e-9,
+                "at {p:?}: {got} != {expected}"
+            );
+        } else {
+            crossed += 1;
+            let swapped: Vec<_> = toolbox
+                .iter()
+                .map(|&(w, (a, b))| (w, (a.min(b), a.max(b))))
+                .collect();
+            let expected = brute_force_km(&swapped);
+            assert!(
+                (got - expected).abs() < 1e-9,
+                "at {p:?}: {got} != {expected}"
+            );
+        }
+    }
+    assert!(
+        same > 50 && crossed > 50,
+        "{same} points as given, {crossed} crossed"
+    );
+    // test5 (Nie-Tan) crosses everywhere in its first term, but Nie-Tan reads only the
+    // midpoints: the toolbox's numbers at every point.
+    let system = read("ExampleFiles_test5.t2fis").unwrap();
+    assert_eq!(system.outputs()[0].reducer, TypeReducer::NieTan);
+    let plan = system.compile().unwrap();
+    let mut scratch = Scratch::new(&plan);
+    let mut fired = 0;
+    for p in points(&system, 400, 9) {
+        let got = eval(&plan, &mut scratch, &p);
+        let expected = toolbox_nie_tan(&system, &p);
+        if expected.is_nan() {
+            assert!(got.is_nan(), "at {p:?}: {got}");
+            continue;
+        }
+        fired += 1;
+        assert!(
+            (got - expected).abs() < 1e-9 * expected.abs().max(1.0),
+            "at {p:?}: {got} != {expected}"
+        );
+    }
+    assert!(fired > 100, "{fired}");
+}
+
+#[test]
+fn interval_linear_examples_round_trip_through_t2fis_and_json() {
+    for file in ["ExampleFiles_WuTest2.t2fis", "ExampleFiles_test5.t2fis"] {
+        let system = read(file).unwrap();
+        let text = t2fis::write(&system).unwrap();
+        let again = t2fis::read(&text, "again.t2fis").unwrap();
+        assert_eq!(system.outputs(), again.outputs(), "{file}");
+        let json = fuzzy_dsl::formats::json::write(&system).unwrap();
+        assert!(json.contains("IntervalLinear"), "{json}");
+        assert_eq!(
+            fuzzy_dsl::formats::json::read(&json, "again.json").unwrap(),
+            system
+        );
+        let plan = system.compile().unwrap();
+        let plan_again = again.compile().unwrap();
+        let (mut s1, mut s2) = (Scratch::new(&plan), Scratch::new(&plan_again));
+        for p in points(&system, 50, 3) {
+            let (a, b) = (eval(&plan, &mut s1, &p), eval(&plan_again, &mut s2, &p));
+            assert_eq!(a.to_bits(), b.to_bits(), "{file} at {p:?}");
+        }
+    }
 }
 
 #[test]

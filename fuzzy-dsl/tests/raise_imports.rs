@@ -63,3 +63,22 @@ fn imported_systems_write_and_load_back() {
         "only {n_checked} systems checked; refused: {refused:#?}"
     );
 }
+
+#[test]
+fn interval_linear_consequents_write_and_load_back() {
+    // The toolbox's examples have clamped lower functions, which the rule language cannot
+    // write; this case has the same kind of consequents.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/dsl/ok/it2_tsk_linear.fz");
+    let source = std::fs::read_to_string(path).expect("the case is readable");
+    let system = fuzzy_dsl::load_str(&source, "it2_tsk_linear.fz", &[])
+        .unwrap_or_else(|errors| panic!("{}", fuzzy_dsl::render(&errors, &source)));
+    assert!(matches!(
+        system.outputs()[0].terms()[0].set,
+        fuzzy_core::OutputSet::IntervalLinear(_)
+    ));
+    let text = fuzzy_dsl::write(&system).expect("writable");
+    assert!(text.contains("L = [1 * x + 0, 2 * x + 1]"), "{text}");
+    let again = fuzzy_dsl::load_str(&text, "raised.fz", &[])
+        .unwrap_or_else(|errors| panic!("{}\n{text}", fuzzy_dsl::render(&errors, &text)));
+    assert_eq!(again, system, "{text}");
+}

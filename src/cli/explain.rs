@@ -362,6 +362,7 @@ fn points(system: &System, scratch: &Scratch, output_idx: usize, x: &[f64]) -> V
         match &output.terms()[term].set {
             OutputSet::Constant(c) => Some(*c),
             OutputSet::Linear(linear) => Some(Interval::point(linear.eval(&clamped(system, x)))),
+            OutputSet::IntervalLinear(interval) => Some(interval.eval(&clamped(system, x))),
             // A formula may read the firing degree and other outputs: its value is the
             // plan's business, not repeated here.
             OutputSet::Set(_) | OutputSet::Formula(_) => None,

@@ -178,6 +178,7 @@ impl Compiler {
                         .map(|t| match &t.set {
                             OutputSet::Constant(c) => Consequent::Constant(*c),
                             OutputSet::Linear(l) => Consequent::Linear(l.clone()),
+                            OutputSet::IntervalLinear(l) => Consequent::IntervalLinear(l.clone()),
                             OutputSet::Formula(f) => {
                                 max_formula_stack = max_formula_stack.max(f.max_stack());
                                 formulas_read_outputs |= f.reads_outputs();

@@ -405,7 +405,7 @@ fn weighted_of(plan: &Plan, output: &OutputPlan) -> Option<WeightedTable> {
         .iter()
         .map(|link| match consequents[link.term as usize] {
             Consequent::Constant(c) => Some(c.lower),
-            Consequent::Linear(_) | Consequent::Formula(_) => None,
+            Consequent::Linear(_) | Consequent::IntervalLinear(_) | Consequent::Formula(_) => None,
         })
         .collect::<Option<Vec<f64>>>()?;
     Some(WeightedTable {

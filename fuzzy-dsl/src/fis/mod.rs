@@ -1736,6 +1736,12 @@ fn write_system(system: &System) -> Result<String, ExportError> {
                     }
                     format!("'constant',[{}]", number(c.lower))
                 }
+                OutputSet::IntervalLinear(_) => {
+                    return Err(fail(format!(
+                        "term '{}' is an interval linear consequent (use .t2fis)",
+                        term.name
+                    )))
+                }
                 OutputSet::Linear(linear) => {
                     let params: Vec<String> = linear
                         .coefficients

@@ -2008,6 +2008,12 @@ impl Writer {
                     }
                     format!("{} Constant {}", term.name, number(c.lower))
                 }
+                OutputSet::IntervalLinear(_) => {
+                    return Err(fail(format!(
+                        "term '{}' is an interval linear consequent",
+                        term.name
+                    )))
+                }
                 OutputSet::Linear(linear) => {
                     let mut line = format!("{} Linear", term.name);
                     debug_assert_eq!(linear.coefficients.len(), system.inputs().len());

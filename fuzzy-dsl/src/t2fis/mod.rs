@@ -27,9 +27,21 @@
 //!   given, with lower > upper there. Writing such a set back gives the file's lower
 //!   function, which reads back to the same set.
 //!
-//! Not supported (a diagnostic at the term): `linear` outputs whose two functions differ,
-//! as the engine's linear consequents are crisp, and interval constants written high end
-//! first.
+//! - A `linear` output term `[a_1 .. a_n a_0 b_1 .. b_n b_0]` (n inputs) is two linear
+//!   functions one after the other; `evalt2` takes `a . x + a_0` as the rule's left
+//!   consequent end and `b . x + b_0` as its right end, as written, and so does the
+//!   importer ([`OutputSet::IntervalLinear`]; equal halves give a crisp
+//!   [`OutputSet::Linear`]). Where the two functions cross (`a . x + a_0 > b . x + b_0`,
+//!   which `ExampleFiles_test5` does everywhere and `ExampleFiles_WuTest2` at some
+//!   points), the toolbox keeps a left end above the right one and its reducers sort each
+//!   end on its own; here the ends are swapped, so the consequent is the interval between
+//!   the two values. Reducers that use only midpoints (Nie-Tan) give the same result
+//!   either way; Karnik-Mendel and the others differ where the functions cross. Neither
+//!   the toolbox nor the importer takes per-coefficient intervals `[a_i, b_i]` (which
+//!   would swap ends with the sign of each input).
+//! - A single function `[a_1 .. a_n a_0]` is read as a crisp linear consequent.
+//!
+//! Not supported (a diagnostic at the term): interval constants written high end first.
 
 // A `Diagnostic` is large, but errors are the cold path and the brief asks for one per
 // import error; boxing it would only complicate every caller.
@@ -40,8 +52,8 @@ use std::fmt::Write as _;
 use fuzzy_core::it2::Lower;
 use fuzzy_core::{
     Activation, Antecedent, BuildError, Consequent, Defuzzifier, Input, InputId, Interval,
-    IntervalMf, Linear, Mf, NoFire, Output, OutputId, OutputSet, Rule, RuleBlock, System,
-    SystemType, TermId, TypeReducer,
+    IntervalLinear, IntervalMf, Linear, Mf, NoFire, Output, OutputId, OutputSet, Rule, RuleBlock,
+    System, SystemType, TermId, TypeReducer,
 };
 
 use crate::ast::Span;
@@ -70,9 +82,9 @@ pub fn read(source: &str, file_name: &str) -> Result<System, Diagnostic> {
 ///
 /// # Errors
 /// Type-1 systems, several rule blocks or activation methods, nested conditions, hedges,
-/// lower functions that are not explicit or scaled-without-lag, linear consequents (the
-/// toolbox's are interval pairs; a crisp one is written as two equal halves, which is
-/// supported), and shapes MATLAB lacks.
+/// lower functions that are not explicit or scaled-without-lag, formula consequents, and
+/// shapes MATLAB lacks. Linear consequents are written as the toolbox's pairs (a crisp one
+/// as two equal halves; an interval one as its lower then its upper function).
 pub fn write(system: &System) -> Result<String, ExportError> {
     write_system(system)
 }
@@ -361,18 +373,17 @@ impl<'a> Reader<'_, 'a> {
                         ),
                     ));
                 }
-                if params[..n] != params[n..] {
-                    return Err(self.err(
-                        span,
-                        format!(
-                            "term '{}': interval linear consequents (two different linear functions) are not supported: the engine's linear consequents are crisp",
-                            spec.name
-                        ),
-                    ));
+                let half = |part: &[f64]| Linear {
+                    coefficients: part[..n_inputs].to_vec(),
+                    constant: part[n_inputs],
+                };
+                // Two equal halves are a crisp linear function.
+                if params[..n] == params[n..] {
+                    return Ok(OutputSet::Linear(half(&params[..n])));
                 }
-                Ok(OutputSet::Linear(Linear {
-                    coefficients: params[..n_inputs].to_vec(),
-                    constant: params[n_inputs],
+                Ok(OutputSet::IntervalLinear(IntervalLinear {
+                    lower: half(&params[..n]),
+                    upper: half(&params[n..]),
                 }))
             }
             other => Err(self.err(
@@ -659,6 +670,24 @@ fn write_system(system: &System) -> Result<String, ExportError> {
                         q("term", &term.name)?,
                         half.join(" "),
                         half.join(" ")
+                    );
+                }
+                OutputSet::IntervalLinear(interval) => {
+                    let half = |linear: &Linear| -> Vec<String> {
+                        linear
+                            .coefficients
+                            .iter()
+                            .chain([&linear.constant])
+                            .map(|&c| number(c))
+                            .collect()
+                    };
+                    let _ = writeln!(
+                        out,
+                        "MF{}={}:'linear',[{} {}]",
+                        k + 1,
+                        q("term", &term.name)?,
+                        half(&interval.lower).join(" "),
+                        half(&interval.upper).join(" ")
                     );
                 }
                 OutputSet::Set(mf) => {
