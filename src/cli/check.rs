@@ -2,7 +2,9 @@
 //!
 //! Each file is loaded (parsed, lowered, validated) and compiled. Errors go to stderr,
 //! rendered with the source line and a caret where the format has one; warnings follow
-//! the same layout with `warning:`. Standard output gets one summary line per valid file.
+//! the same layout with `warning:`, the importers' first (renamed duplicate term names of
+//! `.fis` and `.fll` files), then the lints. Standard output gets one summary line per
+//! valid file.
 //! The exit code is 1 when any file has an error; warnings alone leave it 0.
 
 use std::io::Write;
@@ -91,6 +93,7 @@ pub fn run(config: &Config, io: &mut Io<'_>) -> Result<Outcome, CliError> {
                 continue;
             }
         };
+        loaded.write_warnings(io.stderr)?;
         let lints = lint::lint(&loaded, &plan, &config.lint);
         for lint in &lints {
             write!(io.stderr, "{}", render_warning(&loaded, lint))?;
@@ -104,7 +107,7 @@ pub fn run(config: &Config, io: &mut Io<'_>) -> Result<Outcome, CliError> {
             plural(system.inputs().len(), "input"),
             plural(system.outputs().len(), "output"),
             plural(plan.n_rules(), "rule"),
-            plural(lints.len(), "warning"),
+            plural(loaded.warnings.len() + lints.len(), "warning"),
         )?;
     }
     Ok(outcome)
@@ -129,12 +132,7 @@ pub fn render_warning(loaded: &Loaded, lint: &Lint) -> String {
             if let Some((label_span, note)) = &lint.label {
                 diagnostic = diagnostic.with_label(*label_span, note.clone());
             }
-            // The renderer writes every diagnostic as an error; the layout is the same.
-            let rendered = fuzzy_dsl::render(&[diagnostic], source);
-            match rendered.strip_prefix("error: ") {
-                Some(rest) => format!("warning: {rest}"),
-                None => rendered,
-            }
+            load::render_warning(&diagnostic, source)
         }
         _ => format!("warning: {}\n --> {}\n", lint.message, loaded.file_name()),
     }

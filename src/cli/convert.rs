@@ -52,6 +52,7 @@ impl Args {
 /// An input that does not load, or an output that cannot be written.
 pub fn run(config: &Config, io: &mut Io<'_>) -> Result<Outcome, CliError> {
     let loaded = load::load(&config.input, &config.overrides)?;
+    loaded.write_warnings(io.stderr)?;
     load::save(&loaded.system, &config.output)?;
     writeln!(io.stderr, "wrote {}", config.output.display())?;
     Ok(Outcome::Success)

@@ -168,6 +168,7 @@ pub fn gives_interval(system: &System, output_idx: usize) -> bool {
 /// the first bad row, or a failed write.
 pub fn run(config: &Config, io: &mut Io<'_>) -> Result<Outcome, CliError> {
     let loaded = load_tuned(&config.system, &config.tuning)?;
+    loaded.write_warnings(io.stderr)?;
     let plan = compile(&loaded)?;
     let system = &loaded.system;
     if config.interval && !(0..system.outputs().len()).any(|o| gives_interval(system, o)) {

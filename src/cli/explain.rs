@@ -96,6 +96,7 @@ impl Args {
 /// exactly once.
 pub fn run(config: &Config, io: &mut Io<'_>) -> Result<Outcome, CliError> {
     let loaded = eval::load_tuned(&config.system, &config.tuning)?;
+    loaded.write_warnings(io.stderr)?;
     let plan = eval::compile(&loaded)?;
     let x = point(&loaded.system, &config.at)?;
     let text = explain(&loaded, &plan, &x, config.digits);

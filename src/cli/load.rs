@@ -78,6 +78,9 @@ pub struct Loaded {
     pub format: Format,
     /// The source text and syntax tree of a `.fz` file, for pointing warnings at terms.
     pub source: Option<(String, File)>,
+    /// What the importer read otherwise than written (`.fis` and `.fll`: renamed duplicate
+    /// term names), rendered as warnings with the file's line and a caret.
+    pub warnings: Vec<String>,
 }
 
 impl Loaded {
@@ -85,6 +88,16 @@ impl Loaded {
     #[must_use]
     pub fn file_name(&self) -> String {
         self.path.display().to_string()
+    }
+
+    /// Writes the importer's [`warnings`](Loaded::warnings) to `stderr`.
+    ///
+    /// # Errors
+    /// When writing fails.
+    pub fn write_warnings(&self, stderr: &mut dyn std::io::Write) -> std::io::Result<()> {
+        self.warnings
+            .iter()
+            .try_for_each(|warning| stderr.write_all(warning.as_bytes()))
     }
 
     /// Where term `term` of variable `variable` is defined, in a `.fz` file.
@@ -125,6 +138,7 @@ pub fn load(path: &Path, overrides: &Overrides) -> Result<Loaded, CliError> {
         )));
     }
     let text = read_to_string(path)?;
+    let mut warnings = Vec::new();
     let (system, source) = match format {
         Format::Json => (system_from_json(&text, &file_name)?, None),
         Format::Fz => {
@@ -132,7 +146,17 @@ pub fn load(path: &Path, overrides: &Overrides) -> Result<Loaded, CliError> {
             let system = lower_fz(&text, &file_name, &file, overrides)?;
             (system, Some((text, file)))
         }
-        Format::Fis | Format::T2fis | Format::Fll => {
+        Format::Fis | Format::Fll => {
+            let read = if format == Format::Fis {
+                fuzzy_dsl::fis::read_with_warnings
+            } else {
+                fuzzy_dsl::fll::read_with_warnings
+            };
+            let (system, found) = read(&text, &file_name).map_err(|d| diagnostics(&[d], &text))?;
+            warnings = found.iter().map(|d| render_warning(d, &text)).collect();
+            (system, None)
+        }
+        Format::T2fis => {
             let system = dsl_format(format)
                 .read(&text, &file_name)
                 .map_err(|d| diagnostics(&[d], &text))?;
@@ -147,6 +171,7 @@ pub fn load(path: &Path, overrides: &Overrides) -> Result<Loaded, CliError> {
         path: path.to_owned(),
         format,
         source,
+        warnings,
     })
 }
 
@@ -224,6 +249,17 @@ pub fn system_from_json(text: &str, file_name: &str) -> Result<System, CliError>
             text,
         )
     })
+}
+
+/// A diagnostic rendered as a warning: the layout of an error, headed `warning:`.
+#[must_use]
+pub fn render_warning(diagnostic: &Diagnostic, source: &str) -> String {
+    // The renderer writes every diagnostic as an error; the layout is the same.
+    let rendered = fuzzy_dsl::render(std::slice::from_ref(diagnostic), source);
+    match rendered.strip_prefix("error: ") {
+        Some(rest) => format!("warning: {rest}"),
+        None => rendered,
+    }
 }
 
 fn diagnostics(diagnostics: &[Diagnostic], source: &str) -> CliError {
