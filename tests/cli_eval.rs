@@ -336,3 +336,46 @@ fn refusing_policies_name_row_and_column() {
     let run = fuzzy(&["eval", &system], Some("E,dE\n-1,-1.5\n"));
     assert_eq!(run.code, 0, "{}", run.stderr);
 }
+
+#[test]
+fn batch_and_row_by_row_give_the_same_csv() {
+    // Without --interval the rows go through one batch; with it, one by one. A type-1
+    // system gains no interval columns, so the two outputs must be the same bytes; for an
+    // IT2 system the crisp column must be.
+    let points = fpd_points();
+    let batch = fuzzy(&["eval", &data("t1_fpd.json")], Some(&points));
+    let each = fuzzy(&["eval", &data("t1_fpd.json"), "--interval"], Some(&points));
+    assert_eq!(batch.code, 0, "{}", batch.stderr);
+    assert_eq!(batch.stdout, each.stdout);
+    let batch = fuzzy(
+        &["eval", &data("it2_fpd.json"), "--reducer", "km"],
+        Some(&points),
+    );
+    let each = fuzzy(
+        &[
+            "eval",
+            &data("it2_fpd.json"),
+            "--reducer",
+            "km",
+            "--interval",
+        ],
+        Some(&points),
+    );
+    let crisp: Vec<&str> = each
+        .stdout
+        .lines()
+        .map(|line| line.split(',').next().expect("a first field"))
+        .collect();
+    assert_eq!(batch.stdout.lines().collect::<Vec<_>>(), crisp);
+    // Refused points: the rows before, then the same error.
+    let input = "E,dE\n-1,-1\n0,0\n2,0\n";
+    let batch = fuzzy(&["eval", &data("strict.json")], Some(input));
+    let each = fuzzy(&["eval", &data("strict.json"), "--interval"], Some(input));
+    assert_eq!(batch.code, 1);
+    assert_eq!(batch.stdout, each.stdout);
+    // The row-by-row run also notes that --interval adds nothing to a type-1 system.
+    assert!(each.stderr.ends_with(&batch.stderr), "{}", each.stderr);
+    assert!(batch
+        .stderr
+        .starts_with("error: standard input: row 3 (line 4), column 'E'"));
+}

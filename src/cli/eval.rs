@@ -5,13 +5,20 @@
 //! after each interval type-2 output whose reducer gives an interval when `--interval` is
 //! given, and one row per input row. Numbers are written in shortest round-trip form, NaN
 //! as `nan`. The first bad row stops the command with an error naming its row and column:
-//! nothing is skipped.
+//! nothing is skipped, and the rows before it are written.
+//!
+//! Without `--interval` every row is parsed first and the points go through one
+//! [`Plan::eval_batch`] (bit for bit what [`Plan::eval`] gives point by point); with it,
+//! rows are evaluated one at a time with [`Plan::try_eval`], which leaves each point's
+//! type-reduced interval in the scratch. Both write the same output columns, and the same
+//! errors after the same rows.
 
 use std::path::PathBuf;
 
 use fuzzy_core::defuzz::MAX_RESOLUTION;
 use fuzzy_core::{
-    EvalError, Integration, OutputId, Plan, Reduced, Scratch, System, SystemType, TypeReducer,
+    EvalError, Integration, NanInput, NoFire, OutOfRange, OutputId, Plan, Reduced, Scratch, System,
+    SystemType, TypeReducer,
 };
 
 use super::load::{self, Loaded};
@@ -220,6 +227,22 @@ fn evaluate(
     input_name: &str,
     stdout: &mut dyn std::io::Write,
 ) -> Result<Outcome, CliError> {
+    // Intervals are read from the scalar scratch after each point.
+    let batch = !interval;
+    evaluate_with(system, plan, interval, batch, input, input_name, stdout)
+}
+
+/// [`evaluate`], with the row path chosen: `batch` needs `interval` off.
+fn evaluate_with(
+    system: &System,
+    plan: &Plan,
+    interval: bool,
+    batch: bool,
+    input: impl std::io::Read,
+    input_name: &str,
+    stdout: &mut dyn std::io::Write,
+) -> Result<Outcome, CliError> {
+    debug_assert!(!(batch && interval), "intervals come from the scalar path");
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_reader(input);
@@ -242,72 +265,219 @@ fn evaluate(
         }
     }
     writer.write_record(&names).map_err(write_error)?;
+    let rows = CsvRows {
+        system,
+        columns: &columns,
+        input_name,
+    };
+    let result = if batch {
+        rows.eval_batch(plan, &mut reader, &mut writer)
+    } else {
+        rows.eval_each(plan, &intervals, &mut reader, &mut writer)
+    };
+    writer.flush().map_err(CliError::from)?;
+    result.map(|()| Outcome::Success)
+}
 
-    let mut scratch = Scratch::new(plan);
-    let mut x = vec![f64::NAN; system.inputs().len()];
-    let mut y = vec![f64::NAN; system.outputs().len()];
-    let mut fields = Vec::with_capacity(names.len());
-    let mut record = csv::StringRecord::new();
-    let mut row = 0usize;
-    loop {
-        match reader.read_record(&mut record) {
+/// The rows of a CSV input whose header has been read, with what is needed to name a
+/// bad row's place.
+struct CsvRows<'a> {
+    system: &'a System,
+    /// For each CSV column, the input it feeds.
+    columns: &'a [Option<usize>],
+    input_name: &'a str,
+}
+
+impl CsvRows<'_> {
+    /// `input_name: row R (line L)`.
+    fn place(&self, row: usize, line: usize) -> String {
+        format!("{}: row {row} (line {line})", self.input_name)
+    }
+
+    /// Reads the next record into `x`; `Ok(None)` at the end. `row` is its 1-based number.
+    fn read_into<R: std::io::Read>(
+        &self,
+        reader: &mut csv::Reader<R>,
+        record: &mut csv::StringRecord,
+        row: usize,
+        x: &mut [f64],
+    ) -> Result<Option<usize>, CliError> {
+        match reader.read_record(record) {
             Ok(true) => {}
-            Ok(false) => break,
-            Err(e) => return Err(csv_error(input_name, &e)),
+            Ok(false) => return Ok(None),
+            Err(e) => return Err(csv_error(self.input_name, &e)),
         }
-        row += 1;
         let line = record.position().map_or(row + 1, |p| p.line() as usize);
-        let at = |column: &str| format!("{input_name}: row {row} (line {line}), column '{column}'");
-        for (field, &input_idx) in record.iter().zip(&columns) {
+        for (field, &input_idx) in record.iter().zip(self.columns) {
             if let Some(input_idx) = input_idx {
                 x[input_idx] = numbers::parse(field).map_err(|m| {
-                    CliError::Failed(format!("{}: {m}", at(system.inputs()[input_idx].name())))
+                    CliError::Failed(format!(
+                        "{}, column '{}': {m}",
+                        self.place(row, line),
+                        self.system.inputs()[input_idx].name()
+                    ))
                 })?;
             }
         }
-        if let Err(error) = plan.try_eval(&x, &mut scratch, &mut y) {
-            let message = match error {
-                EvalError::NanInput { input } => format!("{}: NaN is refused by the system's NaN policy", at(system.inputs()[input].name())),
-                EvalError::OutOfRange { input, value } => {
-                    let variable = &system.inputs()[input];
-                    let (min, max) = variable.range();
-                    format!("{}: {value} is outside [{min}, {max}], the range of input '{}'", at(variable.name()), variable.name())
-                }
-                EvalError::NoRuleFired { output } => format!(
-                    "{input_name}: row {row} (line {line}): no rule fired for output '{}', whose no-fire policy is error",
-                    system.outputs()[output].name()
-                ),
-                other => format!("{input_name}: row {row} (line {line}): {other}"),
+        Ok(Some(line))
+    }
+
+    /// The error of a point the system refuses.
+    fn refusal(&self, error: &EvalError, row: usize, line: usize) -> CliError {
+        let system = self.system;
+        let place = self.place(row, line);
+        CliError::Failed(match error {
+            EvalError::NanInput { input } => format!(
+                "{place}, column '{}': NaN is refused by the system's NaN policy",
+                system.inputs()[*input].name()
+            ),
+            EvalError::OutOfRange { input, value } => {
+                let variable = &system.inputs()[*input];
+                let (min, max) = variable.range();
+                format!(
+                    "{place}, column '{}': {value} is outside [{min}, {max}], the range of input '{}'",
+                    variable.name(),
+                    variable.name()
+                )
+            }
+            EvalError::NoRuleFired { output } => format!(
+                "{place}: no rule fired for output '{}', whose no-fire policy is error",
+                system.outputs()[*output].name()
+            ),
+            other => format!("{place}: {other}"),
+        })
+    }
+
+    /// Row by row with [`Plan::try_eval`], streaming: the type-reduced intervals of the
+    /// outputs flagged in `intervals` come from the scratch after each point.
+    fn eval_each<R: std::io::Read, W: std::io::Write>(
+        &self,
+        plan: &Plan,
+        intervals: &[bool],
+        reader: &mut csv::Reader<R>,
+        writer: &mut csv::Writer<W>,
+    ) -> Result<(), CliError> {
+        let mut scratch = Scratch::new(plan);
+        let mut x = vec![f64::NAN; self.system.inputs().len()];
+        let mut y = vec![f64::NAN; self.system.outputs().len()];
+        let mut fields = Vec::new();
+        let mut record = csv::StringRecord::new();
+        let mut row = 0usize;
+        loop {
+            let Some(line) = self.read_into(reader, &mut record, row + 1, &mut x)? else {
+                return Ok(());
             };
-            writer.flush().map_err(CliError::from)?;
-            return Err(CliError::Failed(message));
+            row += 1;
+            if let Err(error) = plan.try_eval(&x, &mut scratch, &mut y) {
+                return Err(self.refusal(&error, row, line));
+            }
+            fields.clear();
+            for (output_idx, &with_interval) in intervals.iter().enumerate() {
+                fields.push(round_trip(y[output_idx]));
+                if with_interval {
+                    // A NaN input stops the evaluation before type reduction, leaving the
+                    // previous row's interval in the scratch.
+                    let nan = Reduced {
+                        y: f64::NAN,
+                        y_l: f64::NAN,
+                        y_r: f64::NAN,
+                        l: 0,
+                        r: 0,
+                    };
+                    let reduced = if x.iter().any(|v| v.is_nan()) {
+                        nan
+                    } else {
+                        scratch.reduced(output_idx)
+                    };
+                    fields.push(round_trip(reduced.y_l));
+                    fields.push(round_trip(reduced.y_r));
+                }
+            }
+            writer.write_record(&fields).map_err(write_error)?;
         }
-        fields.clear();
-        for (output_idx, &with_interval) in intervals.iter().enumerate() {
-            fields.push(round_trip(y[output_idx]));
-            if with_interval {
-                // A NaN input stops the evaluation before type reduction, leaving the
-                // previous row's interval in the scratch.
-                let nan = Reduced {
-                    y: f64::NAN,
-                    y_l: f64::NAN,
-                    y_r: f64::NAN,
-                    l: 0,
-                    r: 0,
-                };
-                let reduced = if x.iter().any(|v| v.is_nan()) {
-                    nan
-                } else {
-                    scratch.reduced(output_idx)
-                };
-                fields.push(round_trip(reduced.y_l));
-                fields.push(round_trip(reduced.y_r));
+    }
+
+    /// Every row parsed first, then one [`Plan::eval_batch`], which computes what
+    /// [`Plan::eval`] does point by point, bit for bit. The output is that of
+    /// [`CsvRows::eval_each`] without intervals, errors included: the rows before a bad
+    /// one (that does not parse, or that the system refuses) are written, then the error.
+    fn eval_batch<R: std::io::Read, W: std::io::Write>(
+        &self,
+        plan: &Plan,
+        reader: &mut csv::Reader<R>,
+        writer: &mut csv::Writer<W>,
+    ) -> Result<(), CliError> {
+        let system = self.system;
+        let n_inputs = system.inputs().len();
+        let mut inputs: Vec<Vec<f64>> = vec![Vec::new(); n_inputs];
+        let mut lines = Vec::new();
+        let mut x = vec![f64::NAN; n_inputs];
+        let mut record = csv::StringRecord::new();
+        let mut bad_row = None;
+        loop {
+            match self.read_into(reader, &mut record, lines.len() + 1, &mut x) {
+                Ok(Some(line)) => {
+                    lines.push(line);
+                    for (column, &v) in inputs.iter_mut().zip(&x) {
+                        column.push(v);
+                    }
+                }
+                Ok(None) => break,
+                Err(error) => {
+                    bad_row = Some(error);
+                    break;
+                }
             }
         }
-        writer.write_record(&fields).map_err(write_error)?;
+        let n = lines.len();
+        let mut outputs = vec![vec![f64::NAN; n]; system.outputs().len()];
+        {
+            let columns: Vec<&[f64]> = inputs.iter().map(Vec::as_slice).collect();
+            let mut columns_out: Vec<&mut [f64]> =
+                outputs.iter_mut().map(Vec::as_mut_slice).collect();
+            plan.eval_batch(
+                &columns,
+                &mut fuzzy_core::batch::BatchScratch::new(plan),
+                &mut columns_out,
+            )
+            .map_err(|e| CliError::Failed(format!("{}: {e}", self.input_name)))?;
+        }
+        // Points the system may refuse (a batch writes NaN for them): asked again one by
+        // one, since whether `try_eval` refuses depends on the point alone.
+        let nan_refused = system.nan_input == NanInput::Error;
+        let range_refused: Vec<(usize, f64, f64)> = system
+            .inputs()
+            .iter()
+            .enumerate()
+            .filter(|(_, input)| input.out_of_range() == OutOfRange::Error)
+            .map(|(idx, input)| (idx, input.range().0, input.range().1))
+            .collect();
+        let no_fire_refused: Vec<usize> = (0..system.outputs().len())
+            .filter(|&o| system.outputs()[o].no_fire == NoFire::Error)
+            .collect();
+        let mut scratch = Scratch::new(plan);
+        let mut y = vec![f64::NAN; system.outputs().len()];
+        let mut fields = Vec::new();
+        for (k, &line) in lines.iter().enumerate() {
+            for (v, column) in x.iter_mut().zip(&inputs) {
+                *v = column[k];
+            }
+            let suspect = (nan_refused && x.iter().any(|v| v.is_nan()))
+                || range_refused
+                    .iter()
+                    .any(|&(idx, min, max)| x[idx] < min || x[idx] > max)
+                || no_fire_refused.iter().any(|&o| outputs[o][k].is_nan());
+            if suspect {
+                if let Err(error) = plan.try_eval(&x, &mut scratch, &mut y) {
+                    return Err(self.refusal(&error, k + 1, line));
+                }
+            }
+            fields.clear();
+            fields.extend(outputs.iter().map(|column| round_trip(column[k])));
+            writer.write_record(&fields).map_err(write_error)?;
+        }
+        bad_row.map_or(Ok(()), Err)
     }
-    writer.flush().map_err(CliError::from)?;
-    Ok(Outcome::Success)
 }
 
 /// For each CSV column, the input it feeds. Every input needs exactly one column; a
@@ -395,5 +565,111 @@ fn write_error(error: csv::Error) -> CliError {
     match error.into_kind() {
         csv::ErrorKind::Io(e) => CliError::from(e),
         other => CliError::Io(format!("cannot write CSV: {other:?}")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `fuzzy eval` without `--interval` on `csv`, through the batch or row by row:
+    /// standard output, and the error message if any.
+    fn run(loaded: &Loaded, plan: &Plan, csv: &str, batch: bool) -> (String, Option<String>) {
+        let mut out = Vec::new();
+        let result = evaluate_with(
+            &loaded.system,
+            plan,
+            false,
+            batch,
+            csv.as_bytes(),
+            "test.csv",
+            &mut out,
+        );
+        let text = String::from_utf8(out).expect("CSV output is UTF-8");
+        (text, result.err().map(|e| e.to_string()))
+    }
+
+    /// `n` rows over each input's range widened by `widen` of it on each side, with NaN
+    /// fields now and then when `with_nan` (a small xorshift, fixed seed).
+    fn rows(system: &System, n: usize, seed: u64, with_nan: bool, widen: f64) -> String {
+        let mut state = seed | 1;
+        let mut unit = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let names: Vec<&str> = system.inputs().iter().map(|i| i.name()).collect();
+        let mut text = names.join(",") + "\n";
+        for _ in 0..n {
+            let fields: Vec<String> = system
+                .inputs()
+                .iter()
+                .map(|input| {
+                    let (min, max) = input.range();
+                    let u = unit();
+                    if with_nan && u < 0.03 {
+                        "nan".to_owned()
+                    } else {
+                        let width = max - min;
+                        round_trip(min - widen * width + (1.0 + 2.0 * widen) * width * unit())
+                    }
+                })
+                .collect();
+            text.push_str(&fields.join(","));
+            text.push('\n');
+        }
+        text
+    }
+
+    #[test]
+    fn batch_and_row_by_row_write_the_same() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let files = [
+            "tests/data/cli/t1_fpd.json",
+            "tests/data/cli/it2_fpd.json",
+            "tests/data/cli/it2_fpd_mamdani.json",
+            "tests/data/cli/tipper.json",
+            "tests/data/cli/strict.json",
+            "tests/data/cli/lint.json",
+            "tests/data/dsl/ok/tsk_linear.fz",
+            "tests/data/dsl/ok/it2_tsk_linear.fz",
+            "tests/data/dsl/ok/t1_settings.fz",
+            "tests/data/dsl/ok/mixed_rules.fz",
+            "../shared/conformance/t2tb/ExampleFiles_WuTest2.t2fis",
+            "../shared/conformance/fuzzylite/takagi-sugeno/matlab/juggler.fll",
+        ];
+        let mut n_errors = 0;
+        for file in files {
+            let loaded =
+                load::load(&root.join(file), &[]).unwrap_or_else(|e| panic!("{file}: {e}"));
+            let plan = loaded.system.compile().expect("the test systems compile");
+            for (seed, with_nan) in [(1, false), (2, true), (3, true)] {
+                let csv = rows(&loaded.system, 150, seed, with_nan, 0.25);
+                let batch = run(&loaded, &plan, &csv, true);
+                let each = run(&loaded, &plan, &csv, false);
+                assert_eq!(batch, each, "{file}, seed {seed}");
+                n_errors += usize::from(each.1.is_some());
+            }
+            // A row that does not parse after 20 that do: the rows before it, then the
+            // error (unless the system refuses one of the 20 first).
+            let clean = rows(&loaded.system, 20, 4, false, 0.0);
+            let refused = run(&loaded, &plan, &clean, false).1.is_some();
+            let csv = clean + &vec!["x"; loaded.system.inputs().len()].join(",") + "\n";
+            let batch = run(&loaded, &plan, &csv, true);
+            assert_eq!(batch, run(&loaded, &plan, &csv, false), "{file}");
+            let message = batch.1.expect("a bad row is an error");
+            assert!(
+                refused || message.contains("row 21 (line 22), column"),
+                "{file}: {message}"
+            );
+            assert!(
+                refused || batch.0.lines().count() == 21,
+                "{file}: {}",
+                batch.0
+            );
+        }
+        // strict.json refuses some of these points: the comparison covered errors too.
+        assert!(n_errors > 0);
     }
 }
