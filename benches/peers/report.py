@@ -10,11 +10,15 @@ import numpy as np
 
 work, target = sys.argv[1], sys.argv[2]
 
-results = {}
+# run.sh measures the compiled engines in interleaved rounds, so that a slow spell of the
+# machine does not land on one engine only: each figure is the median over the rounds.
+samples = {}
 for line in open(work + "/results.txt"):
     if line.startswith("RESULT "):
         _, engine, system, mode, n, ns = line.split()
-        results[(engine, system, mode)] = (int(n), float(ns))
+        samples.setdefault((engine, system, mode), (int(n), []))[1].append(float(ns))
+results = {key: (n, float(np.median(v))) for key, (n, v) in samples.items()}
+rounds = max(len(v) for _, v in samples.values())
 load_after = [l for l in open(work + "/results.txt") if l.startswith("load after")]
 
 
@@ -84,6 +88,8 @@ w("# Benchmarks: fuzzy-toolkit beside its peers")
 w("")
 w("Written by `benches/peers/run.sh` (%s UTC); rerun it to refresh. One run, one machine, the same" % datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M"))
 w("systems and the same seeded points for every engine; medians of repeated passes over the points.")
+w("The compiled engines (ours, the C loop, fuzzylite) ran in %d interleaved rounds; each figure" % rounds)
+w("is the median over the rounds. The Python peers ran once.")
 w("")
 w("- Machine: %s, %s cores (`lscpu`, `nproc`); %s" % (model, cores, platform.platform()))
 w("- Ours: fuzzy-core (this tree), %s, `-C target-cpu=native`, release profile." % rustc)

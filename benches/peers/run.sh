@@ -11,7 +11,8 @@
 #   bash benches/peers/run.sh
 # Env: PEERS_VENV (default /opt/goldenvenv, the golden-data venv; created if missing),
 #      N_FPD (1000000), N_TIPPER (200000), N_PYFL (20000), N_SKF (300), N_PYIT2 (300),
-#      REPS (5), SKIP_INSTALL=1 to skip apt/pip.
+#      REPS (5), ROUNDS (3: interleaved rounds of the compiled engines), SKIP_INSTALL=1
+#      to skip apt/pip.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 HERE=$ROOT/benches/peers
@@ -22,6 +23,7 @@ N_PYFL=${N_PYFL:-20000}
 N_SKF=${N_SKF:-300}
 N_PYIT2=${N_PYIT2:-300}
 REPS=${REPS:-5}
+ROUNDS=${ROUNDS:-3}
 WORK=${PEERS_WORK:-$ROOT/target/peers}
 mkdir -p "$WORK/out" "$WORK/bin"
 
@@ -59,10 +61,14 @@ OURS=$ROOT/target/peers-ours/release/fuzzy-peers-ours
 
 echo "== run (load before: $(cut -d' ' -f1-3 /proc/loadavg))"
 {
-  "$OURS" "$WORK" "$N_FPD" "$N_TIPPER" "$REPS"
-  "$WORK/bin/plain_fpd" "$WORK" "$N_FPD" "$REPS"
-  "$WORK/bin/fuzzylite_harness" "$WORK" t1_fpd "$WORK/fpd_sugeno.fll" "$WORK/fpd_points.bin" "$N_FPD" "$REPS"
-  "$WORK/bin/fuzzylite_harness" "$WORK" tipper "$WORK/tipper.fll" "$WORK/tipper_points.bin" "$N_TIPPER" "$REPS"
+  # Interleaved rounds: a slow spell of the (shared) machine then hits every engine.
+  for round in $(seq "$ROUNDS"); do
+    echo "round $round"
+    "$OURS" "$WORK" "$N_FPD" "$N_TIPPER" "$REPS"
+    "$WORK/bin/plain_fpd" "$WORK" "$N_FPD" "$REPS"
+    "$WORK/bin/fuzzylite_harness" "$WORK" t1_fpd "$WORK/fpd_sugeno.fll" "$WORK/fpd_points.bin" "$N_FPD" "$REPS"
+    "$WORK/bin/fuzzylite_harness" "$WORK" tipper "$WORK/tipper.fll" "$WORK/tipper_points.bin" "$N_TIPPER" "$REPS"
+  done
   "$PY" "$HERE/py_peers.py" "$WORK" "$N_PYFL" "$N_SKF" "$N_PYIT2" 3
 } | tee "$WORK/results.txt"
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$WORK/results.txt"
