@@ -955,22 +955,9 @@ impl Plan {
             }
             let mut error = false;
             for (output_idx, output) in self.outputs.iter().enumerate() {
-                let mut y = scratch.y[output_idx][l];
-                if y.is_nan() {
-                    y = match output.no_fire {
-                        NoFire::Nan => f64::NAN,
-                        NoFire::MidRange => 0.5 * (output.min + output.max),
-                        NoFire::Value(v) => v,
-                        NoFire::Previous => scratch.previous[output_idx],
-                        NoFire::Error => {
-                            error = true;
-                            f64::NAN
-                        }
-                    };
-                }
-                if output.lock_range && !y.is_nan() {
-                    y = y.clamp(output.min, output.max);
-                }
+                let (y, refused) =
+                    output.finish(scratch.y[output_idx][l], scratch.previous[output_idx]);
+                error |= refused;
                 scratch.previous[output_idx] = y;
                 scratch.y[output_idx][l] = y;
             }

@@ -193,6 +193,32 @@ pub(crate) struct OutputPlan {
     pub(crate) kind: OutputKind,
 }
 
+impl OutputPlan {
+    /// An output's value from its reduced `y`: the no-fire policy when `y` is NaN (with the
+    /// last value for `NoFire::Previous`), then the range lock. True when the policy
+    /// refuses (`NoFire::Error`; the value is then NaN).
+    #[inline]
+    pub(crate) fn finish(&self, y: f64, previous: f64) -> (f64, bool) {
+        let (y, refused) = if y.is_nan() {
+            match self.no_fire {
+                NoFire::Nan => (f64::NAN, false),
+                NoFire::MidRange => (0.5 * (self.min + self.max), false),
+                NoFire::Value(v) => (v, false),
+                NoFire::Previous => (previous, false),
+                NoFire::Error => (f64::NAN, true),
+            }
+        } else {
+            (y, false)
+        };
+        let y = if self.lock_range && !y.is_nan() {
+            y.clamp(self.min, self.max)
+        } else {
+            y
+        };
+        (y, refused)
+    }
+}
+
 #[derive(Clone, Debug)]
 pub(crate) enum OutputKind {
     /// Type-1 Mamdani output defuzzified in closed form.
@@ -536,25 +562,10 @@ impl Plan {
         outputs: &mut [f64],
         result: &mut core::result::Result<(), EvalError>,
     ) {
-        let output = &self.outputs[output_idx];
         scratch.reduced[output_idx] = reduced;
-        let mut y = reduced.y;
-        if y.is_nan() {
-            y = match output.no_fire {
-                NoFire::Nan => f64::NAN,
-                NoFire::MidRange => 0.5 * (output.min + output.max),
-                NoFire::Value(v) => v,
-                NoFire::Previous => scratch.previous[output_idx],
-                NoFire::Error => {
-                    if result.is_ok() {
-                        *result = Err(EvalError::NoRuleFired { output: output_idx });
-                    }
-                    f64::NAN
-                }
-            };
-        }
-        if output.lock_range && !y.is_nan() {
-            y = y.clamp(output.min, output.max);
+        let (y, refused) = self.outputs[output_idx].finish(reduced.y, scratch.previous[output_idx]);
+        if refused && result.is_ok() {
+            *result = Err(EvalError::NoRuleFired { output: output_idx });
         }
         scratch.previous[output_idx] = y;
         outputs[output_idx] = y;
