@@ -1,0 +1,326 @@
+//! The kernels of two-input tables (at most `MAX_TERMS` terms each): grades on
+//! fixed-size arrays, the fired cells in registers.
+
+use super::*;
+use crate::reduce::SortedFirings;
+
+impl Plan {
+    /// [`Plan::fire_table`] for a two-input table, `and` given as a function so that the
+    /// common norms are inlined. Grades are computed into fixed-size arrays (no bounds
+    /// checks), then published to the scratch. With a fast weighted first output, its
+    /// sums are accumulated here, in the rule order `infer_table` would use.
+    #[inline(always)]
+    pub(super) fn fire_pair(
+        &self,
+        table: &Table,
+        pair: &[Axis; 2],
+        scratch: &mut Scratch,
+        and: impl Fn(f64, f64) -> f64,
+    ) -> Option<(f64, f64)> {
+        let mut first = [0usize; 2];
+        let mut last = [0usize; 2];
+        let mut mu_lo = [[0.0f64; MAX_TERMS]; 2];
+        let mut mu_hi = [[0.0f64; MAX_TERMS]; 2];
+        for (pos, axis) in pair.iter().enumerate() {
+            let base = axis.base;
+            let stale = (scratch.active_count[axis.input] as usize).min(MAX_TERMS);
+            for &term in &scratch.active_terms[base..base + stale] {
+                scratch.mu_lo[base + term as usize] = 0.0;
+                scratch.mu_hi[base + term as usize] = 0.0;
+            }
+            let x = scratch.x[axis.input];
+            let (lo, hi) = axis.active(x);
+            for term in lo..hi {
+                let grade = self.table_grade(axis.grade[term], base + term, x);
+                mu_lo[pos][term] = grade.lower;
+                mu_hi[pos][term] = grade.upper;
+            }
+            let n = hi - lo;
+            scratch.mu_lo[base + lo..base + hi].copy_from_slice(&mu_lo[pos][lo..hi]);
+            scratch.mu_hi[base + lo..base + hi].copy_from_slice(&mu_hi[pos][lo..hi]);
+            for (k, term) in scratch.active_terms[base..base + n].iter_mut().enumerate() {
+                *term = (lo + k) as u32;
+            }
+            scratch.active_count[axis.input] = n as u32;
+            first[pos] = lo;
+            last[pos] = hi;
+        }
+        let (outer, inner) = (table.nest[0] as usize, table.nest[1] as usize);
+        let (s_outer, s_inner) = (table.stride[outer] as usize, table.stride[inner] as usize);
+        let fused = table.fused.as_deref();
+        let (mut sum_w, mut sum_wz) = (0.0, 0.0);
+        let mut n_active = 0;
+        for i in first[outer]..last[outer] {
+            for j in first[inner]..last[inner] {
+                let cell = i * s_outer + j * s_inner;
+                let rule_idx = table.first_rule as usize + cell;
+                let (t0, t1) = if outer == 0 { (i, j) } else { (j, i) };
+                // The `and` chain in load order, as `rule_grade`.
+                let lo = and(mu_lo[0][t0], mu_lo[1][t1]);
+                let hi = and(mu_hi[0][t0], mu_hi[1][t1]);
+                let weight = table.weight[cell];
+                let g = weight * hi;
+                scratch.w_lo[rule_idx] = weight * ordered_lower(Interval::new(lo, hi));
+                scratch.w_hi[rule_idx] = g;
+                scratch.active_rules[n_active] = rule_idx as u32;
+                n_active += 1;
+                if let Some(value) = fused {
+                    if g > 0.0 {
+                        sum_w += g;
+                        sum_wz += g * value[cell];
+                    }
+                }
+            }
+        }
+        scratch.n_active = n_active;
+        fused.map(|_| (sum_w, sum_wz))
+    }
+
+    /// The only output of a two-input table, computed in registers without recording, or
+    /// `None` when the pair kernel does not cover the plan (see [`Scratch::set_recording`]).
+    #[inline]
+    pub(in crate::plan) fn eval_pair(
+        &self,
+        table: &Table,
+        scratch: &mut Scratch,
+    ) -> Option<Reduced> {
+        let pair = table.pair.as_ref()?;
+        let and = self.blocks[table.block as usize].and;
+        if let Some(value) = &table.fused {
+            let (sum_w, sum_wz) = match and {
+                TNorm::Product => pair_sums(table, pair, value, self, scratch, |a, b| a * b),
+                TNorm::Minimum => {
+                    pair_sums(table, pair, value, self, scratch, crate::norm::min_nan)
+                }
+                and => pair_sums(table, pair, value, self, scratch, |a, b| and.apply(a, b)),
+            };
+            let weighted_sum = table.weighted[0].as_ref().is_some_and(|w| w.weighted_sum);
+            return Some(super::infer::finish_weighted(sum_w, sum_wz, weighted_sum));
+        }
+        let cos = table.cos.as_ref()?;
+        let OutputKind::Sugeno { reducer, .. } = &self.outputs[0].kind else {
+            return None;
+        };
+        if !reducer.ignores_unfired() {
+            return None;
+        }
+        match and {
+            TNorm::Product => pair_cos(table, pair, cos, *reducer, self, scratch, |a, b| a * b),
+            TNorm::Minimum => pair_cos(
+                table,
+                pair,
+                cos,
+                *reducer,
+                self,
+                scratch,
+                crate::norm::min_nan,
+            ),
+            and => pair_cos(table, pair, cos, *reducer, self, scratch, |a, b| {
+                and.apply(a, b)
+            }),
+        }
+    }
+}
+
+/// The grades of a pair's active terms, in fixed-size arrays indexed by load position and
+/// term, and each input's active run `first..last`.
+struct PairGrades {
+    lo: [[f64; MAX_TERMS]; 2],
+    hi: [[f64; MAX_TERMS]; 2],
+    first: [usize; 2],
+    last: [usize; 2],
+}
+
+/// The [`PairGrades`] of a pair at the admitted inputs `x`.
+#[inline(always)]
+fn pair_grades(plan: &Plan, pair: &[Axis; 2], x: &[f64]) -> PairGrades {
+    let mut g = PairGrades {
+        lo: [[0.0; MAX_TERMS]; 2],
+        hi: [[0.0; MAX_TERMS]; 2],
+        first: [0; 2],
+        last: [0; 2],
+    };
+    for (pos, axis) in pair.iter().enumerate() {
+        let x = x[axis.input];
+        let (lo, hi) = axis.active(x);
+        for term in lo..hi {
+            let grade = plan.table_grade(axis.grade[term], axis.base + term, x);
+            g.lo[pos][term] = grade.lower;
+            g.hi[pos][term] = grade.upper;
+        }
+        g.first[pos] = lo;
+        g.last[pos] = hi;
+    }
+    g
+}
+
+/// The sums of a type-1 weighted average over a pair's fired cells, in rule order, as
+/// `weighted` in infer.rs. Upper grades only, kept compactly (term `first + k` at `k`).
+#[inline(always)]
+fn pair_sums(
+    table: &Table,
+    pair: &[Axis; 2],
+    value: &[f64],
+    plan: &Plan,
+    scratch: &Scratch,
+    and: impl Fn(f64, f64) -> f64,
+) -> (f64, f64) {
+    let mut mu = [[0.0f64; MAX_TERMS]; 2];
+    let mut first = [0usize; 2];
+    let mut count = [0usize; 2];
+    for (pos, axis) in pair.iter().enumerate() {
+        let x = scratch.x[axis.input];
+        let (lo, hi) = axis.active(x);
+        let n = hi - lo;
+        for (k, grade) in mu[pos][..n].iter_mut().enumerate() {
+            let term = lo + k;
+            *grade = plan
+                .table_grade(axis.grade[term], axis.base + term, x)
+                .upper;
+        }
+        first[pos] = lo;
+        count[pos] = n;
+    }
+    let (outer, inner) = (table.nest[0] as usize, table.nest[1] as usize);
+    let (s_outer, s_inner) = (table.stride[outer] as usize, table.stride[inner] as usize);
+    let (mut sum_w, mut sum_wz) = (0.0, 0.0);
+    for a in 0..count[outer] {
+        for b in 0..count[inner] {
+            let cell = (first[outer] + a) * s_outer + (first[inner] + b) * s_inner;
+            let (m0, m1) = if outer == 0 {
+                (mu[0][a], mu[1][b])
+            } else {
+                (mu[0][b], mu[1][a])
+            };
+            // The `and` chain in load order, as `rule_grade`; then the weight (1 * x = x
+            // exactly, so unit weights are skipped).
+            let g = and(m0, m1);
+            let g = if table.unit_weights {
+                g
+            } else {
+                table.weight[cell] * g
+            };
+            if g > 0.0 {
+                sum_w += g;
+                sum_wz += g * value[cell];
+            }
+        }
+    }
+    (sum_w, sum_wz)
+}
+
+/// Centre-of-sets type reduction over a pair's fired cells: the points `center_of_sets`
+/// in infer.rs keeps (upper strength not 0), in the same sorted orders.
+#[inline(always)]
+fn pair_cos(
+    table: &Table,
+    pair: &[Axis; 2],
+    cos: &CosTable,
+    reducer: TypeReducer,
+    plan: &Plan,
+    scratch: &mut Scratch,
+    and: impl Fn(f64, f64) -> f64,
+) -> Option<Reduced> {
+    // Most fired cells kept on the stack; more (wide, overlapping terms) take the general
+    // path.
+    const MAX_CELLS: usize = 16;
+    let PairGrades {
+        lo: mu_lo,
+        hi: mu_hi,
+        first,
+        last,
+    } = pair_grades(plan, pair, &scratch.x);
+    let (outer, inner) = (table.nest[0] as usize, table.nest[1] as usize);
+    let (s_outer, s_inner) = (table.stride[outer] as usize, table.stride[inner] as usize);
+    let mut cells = [0u32; MAX_CELLS];
+    let mut w_lo = [0.0f64; MAX_CELLS];
+    let mut w_hi = [0.0f64; MAX_CELLS];
+    let mut n = 0;
+    let mut fired = false;
+    for i in first[outer]..last[outer] {
+        for j in first[inner]..last[inner] {
+            let cell = i * s_outer + j * s_inner;
+            let (t0, t1) = if outer == 0 { (i, j) } else { (j, i) };
+            let lo = and(mu_lo[0][t0], mu_lo[1][t1]);
+            let hi = and(mu_hi[0][t0], mu_hi[1][t1]);
+            let weight = table.weight[cell];
+            let hi_w = weight * hi;
+            if hi_w != 0.0 {
+                if n == MAX_CELLS {
+                    return None;
+                }
+                cells[n] = cell as u32;
+                w_lo[n] = weight * ordered_lower(Interval::new(lo, hi));
+                w_hi[n] = hi_w;
+                fired |= hi_w > 0.0;
+                n += 1;
+            }
+        }
+    }
+    if !fired {
+        return Some(super::infer::nan_reduced());
+    }
+    // The point reducers need no sorting: their sums run in rule order, as in
+    // `center_of_sets` (the points it keeps besides these add exact zeros).
+    let mut c_lo = [0.0f64; MAX_CELLS];
+    let mut c_hi = [0.0f64; MAX_CELLS];
+    for k in 0..n {
+        c_lo[k] = cos.left_c[cells[k] as usize];
+        c_hi[k] = cos.right_c[cells[k] as usize];
+    }
+    if let Some(reduced) = reducer.reduce_unsorted(&c_lo[..n], &c_hi[..n], &w_lo[..n], &w_hi[..n]) {
+        return Some(reduced);
+    }
+    // Kept points in each sorted order: insertion sort of the few fired cells by rank.
+    let mut order = [0u8; MAX_CELLS];
+    let [left_c, left_lo, left_hi, right_c, right_lo, right_hi] = &mut scratch.sorted;
+    let (kept_left, kept_right) = (&mut scratch.kept_left, &mut scratch.kept_right);
+    for (side, (rank, c)) in [
+        (&cos.left_rank, &cos.left_c),
+        (&cos.right_rank, &cos.right_c),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let key = |k: u8| rank[cells[k as usize] as usize];
+        for k in 0..n {
+            let current = k as u8;
+            let mut at = k;
+            while at > 0 && key(order[at - 1]) > key(current) {
+                order[at] = order[at - 1];
+                at -= 1;
+            }
+            order[at] = current;
+        }
+        let (out_c, out_lo, out_hi, kept) = if side == 0 {
+            (&mut *left_c, &mut *left_lo, &mut *left_hi, &mut *kept_left)
+        } else {
+            (
+                &mut *right_c,
+                &mut *right_lo,
+                &mut *right_hi,
+                &mut *kept_right,
+            )
+        };
+        for (m, &k) in order[..n].iter().enumerate() {
+            let cell = cells[k as usize] as usize;
+            out_c[m] = c[cell];
+            out_lo[m] = w_lo[k as usize];
+            out_hi[m] = w_hi[k as usize];
+            kept[m] = rank[cell];
+        }
+    }
+    let reduced = reducer.reduce(&SortedFirings {
+        left_c: &left_c[..n],
+        left_lo: &left_lo[..n],
+        left_hi: &left_hi[..n],
+        right_c: &right_c[..n],
+        right_lo: &right_lo[..n],
+        right_hi: &right_hi[..n],
+    });
+    Some(super::infer::full_switches(
+        reduced,
+        &kept_left[..n],
+        &kept_right[..n],
+    ))
+}
