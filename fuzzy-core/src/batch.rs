@@ -37,6 +37,7 @@ use crate::plan::{
 };
 use crate::reduce::TypeReducer;
 use crate::rule::Activation;
+use crate::select::{slopes, trapezoid_select, triangle_select};
 use crate::system::{NoFire, OutOfRange, SystemType};
 use alloc::vec;
 use alloc::vec::Vec;
@@ -1013,74 +1014,38 @@ fn membership_kernel(mf: &IntervalMf, kind: SystemType) -> MembershipKernel {
 }
 
 /// The unit-height triangle of `mf.rs` over lanes, for non-NaN x (NaN points are refused
-/// before memberships). The same division as the scalar code, with its numerator and
-/// denominator selected by side, so one division per grade.
+/// before memberships): [`triangle_select`] on each lane, its reciprocals hoisted.
 #[inline(always)]
 fn triangle(x: &Lane, a: f64, b: f64, c: f64, t: &mut Lane) {
-    let (a_inf, c_inf) = (a == f64::NEG_INFINITY, c == f64::INFINITY);
-    if let (Some(up), Some(down)) = (exact_reciprocal(b - a), exact_reciprocal(c - b)) {
-        // Both slopes' widths are powers of two: `num / den == num * (1 / den)` exactly
-        // (the same real number, rounded once), which is what a C compiler does for
-        // constant divisors. Uniform partitions of width 2^k (the paper's) take this path.
-        for l in 0..LANES {
-            let x = x[l];
-            let rising = x < b;
-            let num = if rising { x - a } else { c - x };
-            let v = num * if rising { up } else { down };
-            let shoulder = if rising { a_inf } else { c_inf };
-            let v = if shoulder { 1.0 } else { v };
-            let v = if x == b { 1.0 } else { v };
-            t[l] = if x < a || x > c { 0.0 } else { v };
+    // One loop per case, so that the case is not decided per lane.
+    match slopes(b - a, c - b) {
+        exact @ Some(_) => {
+            for l in 0..LANES {
+                t[l] = triangle_select(a, b, c, exact, x[l]);
+            }
         }
-        return;
+        None => {
+            for l in 0..LANES {
+                t[l] = triangle_select(a, b, c, None, x[l]);
+            }
+        }
     }
-    for l in 0..LANES {
-        let x = x[l];
-        let rising = x < b;
-        let num = if rising { x - a } else { c - x };
-        let den = if rising { b - a } else { c - b };
-        let shoulder = if rising { a_inf } else { c_inf };
-        let v = if shoulder { 1.0 } else { num / den };
-        let v = if x == b { 1.0 } else { v };
-        t[l] = if x < a || x > c { 0.0 } else { v };
-    }
-}
-
-/// `1 / d` when it is exact and dividing by `d` equals multiplying by it for every
-/// numerator: `d` a normal power of two whose reciprocal is normal too.
-#[inline]
-pub(crate) fn exact_reciprocal(d: f64) -> Option<f64> {
-    let normal = |v: f64| v.is_normal() && v > 0.0;
-    let is_power_of_two = |v: f64| v.to_bits() & ((1u64 << 52) - 1) == 0;
-    let r = 1.0 / d;
-    (normal(d) && normal(r) && is_power_of_two(d)).then_some(r)
 }
 
 /// The unit-height trapezoid of `mf.rs` over lanes (see [`triangle`]).
 #[inline(always)]
 fn trapezoid(x: &Lane, a: f64, b: f64, c: f64, d: f64, t: &mut Lane) {
-    let (a_inf, d_inf) = (a == f64::NEG_INFINITY, d == f64::INFINITY);
-    if let (Some(up), Some(down)) = (exact_reciprocal(b - a), exact_reciprocal(d - c)) {
-        // See `triangle`.
-        for l in 0..LANES {
-            let x = x[l];
-            let rising = x < b;
-            let num = if rising { x - a } else { d - x };
-            let v = num * if rising { up } else { down };
-            let one = if rising { a_inf } else { x <= c || d_inf };
-            let v = if one { 1.0 } else { v };
-            t[l] = if x < a || x > d { 0.0 } else { v };
+    match slopes(b - a, d - c) {
+        exact @ Some(_) => {
+            for l in 0..LANES {
+                t[l] = trapezoid_select(a, b, c, d, exact, x[l]);
+            }
         }
-        return;
-    }
-    for l in 0..LANES {
-        let x = x[l];
-        let rising = x < b;
-        let num = if rising { x - a } else { d - x };
-        let den = if rising { b - a } else { d - c };
-        let one = if rising { a_inf } else { x <= c || d_inf };
-        let v = if one { 1.0 } else { num / den };
-        t[l] = if x < a || x > d { 0.0 } else { v };
+        None => {
+            for l in 0..LANES {
+                t[l] = trapezoid_select(a, b, c, d, None, x[l]);
+            }
+        }
     }
 }
 

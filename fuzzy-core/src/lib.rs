@@ -96,6 +96,7 @@ pub mod norm;
 pub mod plan;
 pub mod reduce;
 pub mod rule;
+mod select;
 pub mod system;
 
 pub use batch::BatchScratch;

@@ -14,6 +14,7 @@ use super::*;
 use crate::it2::Lower;
 use crate::mf::Shape;
 use crate::norm::TNorm;
+use crate::select::{slopes, trapezoid_select, triangle_select, Slopes};
 use alloc::vec;
 
 /// Most inputs a table is built for (the odometer lives on the stack).
@@ -123,12 +124,6 @@ enum Grade {
     /// Any other term: [`Plan::grade`].
     General,
 }
-
-/// The reciprocals of a shape's two slope widths, when both widths are powers of two whose
-/// reciprocals are exact: then `num / den == num * (1 / den)` for every numerator (the same
-/// real number, rounded once), so a multiplication replaces the division, bit for bit.
-/// Uniform partitions of width 2^k (the paper's) have them.
-type Slopes = Option<[f64; 2]>;
 
 /// The lower function of an inlined grade.
 #[derive(Clone, Copy, Debug)]
@@ -354,11 +349,6 @@ fn grade_of(mf: &IntervalMf, kind: SystemType) -> Grade {
         }
         _ => return Grade::General,
     };
-    let slopes = |rise: f64, fall: f64| {
-        crate::batch::exact_reciprocal(rise)
-            .zip(crate::batch::exact_reciprocal(fall))
-            .map(|(up, down)| [up, down])
-    };
     match *upper.shape() {
         Shape::Triangle { a, b, c } => Grade::Triangle {
             a,
@@ -413,52 +403,6 @@ fn weighted_of(plan: &Plan, output: &OutputPlan) -> Option<WeightedTable> {
         weighted_sum: *weighted_sum,
         value,
     })
-}
-
-/// `mf.rs`'s unit triangle at a non-NaN `x` with selects instead of branches (which side
-/// of the peak x falls on is a coin toss for a controller): the same division, so the
-/// same bits.
-#[inline(always)]
-fn triangle_select(a: f64, b: f64, c: f64, slopes: Slopes, x: f64) -> f64 {
-    let rising = x < b;
-    let num = if rising { x - a } else { c - x };
-    let shoulder = if rising {
-        a == f64::NEG_INFINITY
-    } else {
-        c == f64::INFINITY
-    };
-    let v = match slopes {
-        Some([up, down]) => num * if rising { up } else { down },
-        None => num / if rising { b - a } else { c - b },
-    };
-    let v = if shoulder || x == b { 1.0 } else { v };
-    if x < a || x > c {
-        0.0
-    } else {
-        v
-    }
-}
-
-/// `mf.rs`'s unit trapezoid at a non-NaN `x`, with selects (see [`triangle_select`]).
-#[inline(always)]
-fn trapezoid_select(a: f64, b: f64, c: f64, d: f64, slopes: Slopes, x: f64) -> f64 {
-    let rising = x < b;
-    let num = if rising { x - a } else { d - x };
-    let one = if rising {
-        a == f64::NEG_INFINITY
-    } else {
-        x <= c || d == f64::INFINITY
-    };
-    let v = match slopes {
-        Some([up, down]) => num * if rising { up } else { down },
-        None => num / if rising { b - a } else { d - c },
-    };
-    let v = if one { 1.0 } else { v };
-    if x < a || x > d {
-        0.0
-    } else {
-        v
-    }
 }
 
 /// The ranks of an IT2 Sugeno output's points, when each rule is one point.

@@ -1,0 +1,73 @@
+//! Branch-free grades of triangles and trapezoids, shared by the rule-table kernels
+//! (`plan/table`) and the batch lane kernels: the arithmetic of `mf.rs`'s `eval_shape`
+//! with selects instead of branches, so that both give its bits.
+
+/// The reciprocals of a shape's two slope widths, when both widths are powers of two whose
+/// reciprocals are exact: then `num / den == num * (1 / den)` for every numerator (the same
+/// real number, rounded once), so a multiplication replaces the division, bit for bit.
+/// Uniform partitions of width 2^k (the paper's) have them.
+pub(crate) type Slopes = Option<[f64; 2]>;
+
+/// The [`Slopes`] of a shape whose rising and falling sides are `rise` and `fall` wide.
+#[inline]
+pub(crate) fn slopes(rise: f64, fall: f64) -> Slopes {
+    exact_reciprocal(rise)
+        .zip(exact_reciprocal(fall))
+        .map(|(up, down)| [up, down])
+}
+
+/// `1 / d` when it is exact and dividing by `d` equals multiplying by it for every
+/// numerator: `d` a normal power of two whose reciprocal is normal too.
+#[inline]
+fn exact_reciprocal(d: f64) -> Option<f64> {
+    let normal = |v: f64| v.is_normal() && v > 0.0;
+    let is_power_of_two = |v: f64| v.to_bits() & ((1u64 << 52) - 1) == 0;
+    let r = 1.0 / d;
+    (normal(d) && normal(r) && is_power_of_two(d)).then_some(r)
+}
+
+/// `mf.rs`'s unit triangle at a non-NaN `x` with selects instead of branches (which side
+/// of the peak x falls on is a coin toss for a controller): the same division, so the
+/// same bits.
+#[inline(always)]
+pub(crate) fn triangle_select(a: f64, b: f64, c: f64, slopes: Slopes, x: f64) -> f64 {
+    let rising = x < b;
+    let num = if rising { x - a } else { c - x };
+    let shoulder = if rising {
+        a == f64::NEG_INFINITY
+    } else {
+        c == f64::INFINITY
+    };
+    let v = match slopes {
+        Some([up, down]) => num * if rising { up } else { down },
+        None => num / if rising { b - a } else { c - b },
+    };
+    let v = if shoulder || x == b { 1.0 } else { v };
+    if x < a || x > c {
+        0.0
+    } else {
+        v
+    }
+}
+
+/// `mf.rs`'s unit trapezoid at a non-NaN `x`, with selects (see [`triangle_select`]).
+#[inline(always)]
+pub(crate) fn trapezoid_select(a: f64, b: f64, c: f64, d: f64, slopes: Slopes, x: f64) -> f64 {
+    let rising = x < b;
+    let num = if rising { x - a } else { d - x };
+    let one = if rising {
+        a == f64::NEG_INFINITY
+    } else {
+        x <= c || d == f64::INFINITY
+    };
+    let v = match slopes {
+        Some([up, down]) => num * if rising { up } else { down },
+        None => num / if rising { b - a } else { d - c },
+    };
+    let v = if one { 1.0 } else { v };
+    if x < a || x > d {
+        0.0
+    } else {
+        v
+    }
+}
