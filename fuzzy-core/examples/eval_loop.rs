@@ -3,7 +3,8 @@
 //! counts do not depend on machine load).
 //!
 //! `cargo run --release -p fuzzy-core --example eval_loop -- [t1|it2] [REDUCER] [N]`
-//! with REDUCER one of exact, km, ekm, eiasc, bmm (IT2 only).
+//! with REDUCER one of exact, km, ekm, eiasc, bmm (IT2 only). With `EVAL_LOOP_SINGLE` set,
+//! only the one-at-a-time loop runs.
 
 #[path = "../tests/common_systems.rs"]
 mod common_systems;
@@ -47,6 +48,10 @@ fn main() {
     }
     let ns = start.elapsed().as_secs_f64() * 1e9 / n as f64;
     println!("{kind} {reducer:?}: {ns:.1} ns per evaluation (checksum {sum})");
+    // Profilers of the one-at-a-time path want nothing else in the run.
+    if std::env::var_os("EVAL_LOOP_SINGLE").is_some() {
+        return;
+    }
     let columns: Vec<Vec<f64>> = (0..2)
         .map(|i| points.iter().map(|p| p[i]).collect())
         .collect();

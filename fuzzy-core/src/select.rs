@@ -28,44 +28,44 @@ fn exact_reciprocal(d: f64) -> Option<f64> {
 
 /// `mf.rs`'s unit triangle at a non-NaN `x` with selects instead of branches (which side
 /// of the peak x falls on is a coin toss for a controller): the same division, so the
-/// same bits.
+/// same bits. It is the trapezoid with `c == b` (see [`trapezoid_unit`]).
 #[inline(always)]
 pub(crate) fn triangle_select(a: f64, b: f64, c: f64, slopes: Slopes, x: f64) -> f64 {
-    let rising = x < b;
-    let num = if rising { x - a } else { c - x };
-    let shoulder = if rising {
-        a == f64::NEG_INFINITY
-    } else {
-        c == f64::INFINITY
-    };
-    let v = match slopes {
-        Some([up, down]) => num * if rising { up } else { down },
-        None => num / if rising { b - a } else { c - b },
-    };
-    let v = if shoulder || x == b { 1.0 } else { v };
-    if x < a || x > c {
-        0.0
-    } else {
-        v
-    }
+    trapezoid_select(a, b, b, c, slopes, x)
 }
 
 /// `mf.rs`'s unit trapezoid at a non-NaN `x`, with selects (see [`triangle_select`]).
 #[inline(always)]
 pub(crate) fn trapezoid_select(a: f64, b: f64, c: f64, d: f64, slopes: Slopes, x: f64) -> f64 {
+    match slopes {
+        Some([up, down]) => trapezoid_unit::<true>([a, b, c, d], up, down, x),
+        None => trapezoid_unit::<false>([a, b, c, d], b - a, d - c, x),
+    }
+}
+
+/// The unit trapezoid `[a, b, c, d]` at a non-NaN `x`, with selects: the sides divided by
+/// their widths `rise` and `fall`, or multiplied by them when `RECIPROCAL` (then they are
+/// exact reciprocals, see [`Slopes`]). With `c == b` this is `mf.rs`'s triangle: right of
+/// the peak `x <= c` holds only at `x == b`, where the triangle is 1 too.
+#[inline(always)]
+pub(crate) fn trapezoid_unit<const RECIPROCAL: bool>(
+    [a, b, c, d]: [f64; 4],
+    rise: f64,
+    fall: f64,
+    x: f64,
+) -> f64 {
     let rising = x < b;
     let num = if rising { x - a } else { d - x };
     let one = if rising {
         a == f64::NEG_INFINITY
     } else {
-        x <= c || d == f64::INFINITY
+        (x <= c) | (d == f64::INFINITY)
     };
-    let v = match slopes {
-        Some([up, down]) => num * if rising { up } else { down },
-        None => num / if rising { b - a } else { d - c },
-    };
+    let width = if rising { rise } else { fall };
+    let v = if RECIPROCAL { num * width } else { num / width };
     let v = if one { 1.0 } else { v };
-    if x < a || x > d {
+    // `|`, not `||`: both sides are cheap, and no branch.
+    if (x < a) | (x > d) {
         0.0
     } else {
         v

@@ -271,43 +271,51 @@ fn pair_cos(
     if let Some(reduced) = reducer.reduce_unsorted(&c_lo[..n], &c_hi[..n], &w_lo[..n], &w_hi[..n]) {
         return Some(reduced);
     }
-    // Kept points in each sorted order: insertion sort of the few fired cells by rank.
-    let mut order = [0u8; MAX_CELLS];
+    // Kept points in each sorted order. A pair has at most 64 cells, so each order's
+    // ranks of the fired cells fit in one bitmask, which lists them ascending with no
+    // comparisons.
     let [left_c, left_lo, left_hi, right_c, right_lo, right_hi] = &mut scratch.sorted;
     let (kept_left, kept_right) = (&mut scratch.kept_left, &mut scratch.kept_right);
-    for (side, (rank, c)) in [
-        (&cos.left_rank, &cos.left_c),
-        (&cos.right_rank, &cos.right_c),
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        let key = |k: u8| rank[cells[k as usize] as usize];
+    let sides = [
+        (
+            &cos.left_rank,
+            &cos.left_c,
+            &mut *left_c,
+            &mut *left_lo,
+            &mut *left_hi,
+            &mut *kept_left,
+        ),
+        (
+            &cos.right_rank,
+            &cos.right_c,
+            &mut *right_c,
+            &mut *right_lo,
+            &mut *right_hi,
+            &mut *kept_right,
+        ),
+    ];
+    for (rank, c, out_c, out_lo, out_hi, kept) in sides {
+        let mut mask = 0u64;
+        let mut at_rank = [0u8; 64];
         for k in 0..n {
-            let current = k as u8;
-            let mut at = k;
-            while at > 0 && key(order[at - 1]) > key(current) {
-                order[at] = order[at - 1];
-                at -= 1;
-            }
-            order[at] = current;
+            let r = rank[cells[k] as usize] & 63;
+            mask |= 1 << r;
+            at_rank[r as usize] = k as u8;
         }
-        let (out_c, out_lo, out_hi, kept) = if side == 0 {
-            (&mut *left_c, &mut *left_lo, &mut *left_hi, &mut *kept_left)
-        } else {
-            (
-                &mut *right_c,
-                &mut *right_lo,
-                &mut *right_hi,
-                &mut *kept_right,
-            )
-        };
-        for (m, &k) in order[..n].iter().enumerate() {
-            let cell = cells[k as usize] as usize;
-            out_c[m] = c[cell];
-            out_lo[m] = w_lo[k as usize];
-            out_hi[m] = w_hi[k as usize];
-            kept[m] = rank[cell];
+        let (out_c, out_lo, out_hi, kept) = (
+            &mut out_c[..n],
+            &mut out_lo[..n],
+            &mut out_hi[..n],
+            &mut kept[..n],
+        );
+        for m in 0..n {
+            let r = mask.trailing_zeros();
+            mask &= mask.wrapping_sub(1);
+            let k = at_rank[(r & 63) as usize] as usize % MAX_CELLS;
+            out_c[m] = c[cells[k] as usize];
+            out_lo[m] = w_lo[k];
+            out_hi[m] = w_hi[k];
+            kept[m] = r;
         }
     }
     let reduced = reducer.reduce(&SortedFirings {
