@@ -489,6 +489,34 @@ proptest! {
         }
     }
 
+    /// Uniform partitions whose neighbours' supports touch (the paper's, where three
+    /// supports meet at every peak), with shoulders or not, power-of-two widths or not: the
+    /// table kernels' two-term windows against the dense path, bit for bit, at random
+    /// points and on every breakpoint.
+    #[test]
+    fn touching_partitions_equal_dense(
+        seed in any::<u64>(),
+        terms in (2usize..9, 2usize..9),
+        width in prop_oneof![Just(0.5), Just(0.25), 0.05f64..0.7],
+        shoulders in any::<bool>(),
+        it2 in any::<bool>(),
+        reducer in 0usize..TypeReducer::ALL.len(),
+    ) {
+        let system = touching_table(seed, terms, width, shoulders, it2, TypeReducer::ALL[reducer]);
+        let plan = system.compile().expect("valid system");
+        prop_assert!(plan.is_rule_table());
+        let mut dense = plan.clone();
+        dense.set_sparse(false);
+        let mut rng = Rng(seed);
+        let on_grid = |k: usize| -1.0 + width * (k as f64 * 0.5);
+        let columns: Vec<Vec<f64>> = [terms.0, terms.1]
+            .iter()
+            .map(|&n| (0..64).map(|k| if k < 2 * n + 1 { on_grid(k) } else { rng.range(-1.2, 1.0 + width * n as f64) }).collect())
+            .collect();
+        let n = columns[0].len();
+        assert_same(&scalar(&dense, &columns, n), &scalar(&plan, &columns, n), &columns, "table vs dense")?;
+    }
+
     /// The batched exact reducer against every exact scalar reducer on the IT2 FPD.
     #[test]
     fn batch_exact_agrees_with_every_exact_reducer(e in -1.2f64..1.2, de in -1.2f64..1.2, alpha in 0.05f64..0.95) {
@@ -505,6 +533,92 @@ proptest! {
             prop_assert!((out[0] - y).abs() <= 1e-12, "{}: {} vs batch exact {}", reducer.name(), out[0], y);
         }
     }
+}
+
+/// A two-input table over uniform partitions of `terms` triangles `width` apart whose
+/// supports touch their neighbours' peaks; the end terms are shoulders when `shoulders`.
+fn touching_table(
+    seed: u64,
+    terms: (usize, usize),
+    width: f64,
+    shoulders: bool,
+    it2: bool,
+    reducer: TypeReducer,
+) -> System {
+    let mut rng = Rng(seed);
+    let kind = if it2 {
+        SystemType::Interval2
+    } else {
+        SystemType::Type1
+    };
+    let mut system = System::new("touching", kind);
+    let mut ids = Vec::new();
+    for (i, &n) in [terms.0, terms.1].iter().enumerate() {
+        let mut input = Input::new(format!("x{i}"), -1.0, -1.0 + width * (n - 1) as f64);
+        for t in 0..n {
+            let peak = -1.0 + width * t as f64;
+            let left = if shoulders && t == 0 {
+                f64::NEG_INFINITY
+            } else {
+                peak - width
+            };
+            let right = if shoulders && t == n - 1 {
+                f64::INFINITY
+            } else {
+                peak + width
+            };
+            let upper = if left.is_infinite() || right.is_infinite() {
+                let (a, b) = if left.is_infinite() {
+                    (left, peak)
+                } else {
+                    (peak - width, peak)
+                };
+                let (c, d) = if right.is_infinite() {
+                    (peak, right)
+                } else {
+                    (peak, peak + width)
+                };
+                Mf::trapezoid(a, b, c, d)
+            } else {
+                Mf::triangle(left, peak, right)
+            }
+            .expect("valid shape");
+            let set = if it2 {
+                let lower = upper
+                    .clone()
+                    .with_height(rng.range(0.1, 1.0))
+                    .expect("height in [0, 1]");
+                IntervalMf::new(upper, lower).expect("a scaled copy lies below")
+            } else {
+                IntervalMf::from_type1(upper)
+            };
+            input = input.with_term(format!("t{t}"), set);
+        }
+        ids.push(system.add_input(input).expect("valid input"));
+    }
+    let mut output = Output::sugeno("y", -1.0, 1.0);
+    for t in 0..5 {
+        output = output.with_constant(format!("c{t}"), rng.range(-1.0, 1.0));
+    }
+    output.reducer = reducer;
+    let y = system.add_output(output).expect("valid output");
+    let mut block = RuleBlock {
+        and: rng.pick(&[TNorm::Product, TNorm::Minimum]),
+        ..RuleBlock::default()
+    };
+    for r in 0..terms.0 {
+        for c in 0..terms.1 {
+            let antecedent = Antecedent::all_of(&[(ids[0], TermId(r)), (ids[1], TermId(c))])
+                .expect("two conditions");
+            let mut rule = Rule::new(antecedent, vec![Consequent::new(y, TermId(rng.below(5)))]);
+            if rng.chance(0.3) {
+                rule.weight = rng.range(0.2, 1.0);
+            }
+            block.rules.push(rule);
+        }
+    }
+    system.add_block(block).expect("valid rules");
+    system
 }
 
 #[test]

@@ -9,6 +9,7 @@
 //! equal the dense path's bit for bit (each is the same `and` chain in the same order).
 
 mod pair;
+mod shapes;
 
 use super::*;
 use crate::it2::Lower;
@@ -16,6 +17,7 @@ use crate::mf::Shape;
 use crate::norm::TNorm;
 use crate::select::{slopes, trapezoid_select, triangle_select, Slopes};
 use alloc::vec;
+use shapes::AxisShapes;
 
 /// Most inputs a table is built for (the odometer lives on the stack).
 const MAX_INPUTS: usize = 8;
@@ -46,6 +48,8 @@ pub(crate) struct Table {
     weight: Vec<f64>,
     /// True when every weight is 1.
     unit_weights: bool,
+    /// True when every conclusion in `fused` is finite (so an unfired cell adds zeros).
+    finite_values: bool,
     /// The conclusions of the only output, when it is a fast weighted average of a pair
     /// (from `first_rule`): its sums are accumulated while firing.
     fused: Option<Vec<f64>>,
@@ -79,6 +83,14 @@ impl Axis {
         let lo = lo.min(MAX_TERMS);
         (lo, hi.clamp(lo, MAX_TERMS))
     }
+
+    /// The first of the two terms that can be non-zero at `x` on a `pairwise` axis: the
+    /// first support holding `x`, kept below the last term.
+    #[inline(always)]
+    fn window(&self, x: f64) -> usize {
+        let first = self.hi.iter().map(|&hi| usize::from(hi < x)).sum::<usize>();
+        first.min(self.terms.saturating_sub(2))
+    }
 }
 
 /// Most terms per input of a [`Table::pair`].
@@ -97,6 +109,11 @@ struct Axis {
     lo: [f64; MAX_TERMS],
     hi: [f64; MAX_TERMS],
     grade: [Grade; MAX_TERMS],
+    /// The grades in arrays, when all are triangles and trapezoids.
+    shapes: Option<AxisShapes>,
+    /// True when `shapes` has at most two non-zero terms at any x, found by
+    /// [`Axis::window`] (see [`AxisShapes::two_at_a_time`]).
+    pairwise: bool,
 }
 
 /// A slot's grade, with the common shapes inlined (the arithmetic of `mf.rs`).
@@ -244,9 +261,13 @@ impl Table {
                 lo: [f64::INFINITY; MAX_TERMS],
                 hi: [f64::INFINITY; MAX_TERMS],
                 grade: [Grade::General; MAX_TERMS],
+                shapes: AxisShapes::of(&grades[base..base + len]),
+                pairwise: false,
             };
             axis.lo[..len].copy_from_slice(&support_lo[base..base + len]);
             axis.hi[..len].copy_from_slice(&support_hi[base..base + len]);
+            axis.pairwise = (axis.shapes.as_ref())
+                .is_some_and(|shapes| shapes.two_at_a_time(&axis.lo, &axis.hi, len));
             axis.grade[..len].copy_from_slice(&grades[base..base + len]);
             Some(axis)
         };
@@ -265,7 +286,11 @@ impl Table {
             (Some(_), [only]) => cos_of(plan, only),
             _ => None,
         };
+        let finite_values = fused
+            .as_ref()
+            .is_some_and(|v| v.iter().all(|v| v.is_finite()));
         Some(Table {
+            finite_values,
             pair,
             fused,
             cos,

@@ -1,6 +1,7 @@
 //! The kernels of two-input tables (at most `MAX_TERMS` terms each): grades on
 //! fixed-size arrays, the fired cells in registers.
 
+use super::shapes::AxisShapes;
 use super::*;
 use crate::reduce::SortedFirings;
 
@@ -142,12 +143,34 @@ fn pair_grades(plan: &Plan, pair: &[Axis; 2], x: &[f64]) -> PairGrades {
     };
     for (pos, axis) in pair.iter().enumerate() {
         let x = x[axis.input];
-        let (lo, hi) = axis.active(x);
-        for term in lo..hi {
-            let grade = plan.table_grade(axis.grade[term], axis.base + term, x);
-            g.lo[pos][term] = grade.lower;
-            g.hi[pos][term] = grade.upper;
-        }
+        let (lo, hi) = match &axis.shapes {
+            // The two terms that can be non-zero; the cells of the others are skipped as
+            // unfired either way.
+            Some(shapes) if axis.pairwise => {
+                let j = axis.window(x);
+                for term in [j, j + 1] {
+                    (g.lo[pos][term % MAX_TERMS], g.hi[pos][term % MAX_TERMS]) =
+                        shapes.both(term, x);
+                }
+                (j, j + 2)
+            }
+            Some(shapes) => {
+                let (lo, hi) = axis.active(x);
+                for term in lo..hi {
+                    (g.lo[pos][term], g.hi[pos][term]) = shapes.both(term, x);
+                }
+                (lo, hi)
+            }
+            None => {
+                let (lo, hi) = axis.active(x);
+                for term in lo..hi {
+                    let grade = plan.table_grade(axis.grade[term], axis.base + term, x);
+                    g.lo[pos][term] = grade.lower;
+                    g.hi[pos][term] = grade.upper;
+                }
+                (lo, hi)
+            }
+        };
         g.first[pos] = lo;
         g.last[pos] = hi;
     }
@@ -165,6 +188,20 @@ fn pair_sums(
     scratch: &Scratch,
     and: impl Fn(f64, f64) -> f64,
 ) -> (f64, f64) {
+    if let [Axis {
+        shapes: Some(first),
+        pairwise: true,
+        ..
+    }, Axis {
+        shapes: Some(second),
+        pairwise: true,
+        ..
+    }] = pair
+    {
+        if table.finite_values {
+            return window_sums(table, pair, [first, second], value, &scratch.x, and);
+        }
+    }
     let mut mu = [[0.0f64; MAX_TERMS]; 2];
     let mut first = [0usize; 2];
     let mut count = [0usize; 2];
@@ -172,11 +209,20 @@ fn pair_sums(
         let x = scratch.x[axis.input];
         let (lo, hi) = axis.active(x);
         let n = hi - lo;
-        for (k, grade) in mu[pos][..n].iter_mut().enumerate() {
-            let term = lo + k;
-            *grade = plan
-                .table_grade(axis.grade[term], axis.base + term, x)
-                .upper;
+        match &axis.shapes {
+            Some(shapes) => {
+                for (k, grade) in mu[pos][..n].iter_mut().enumerate() {
+                    *grade = shapes.upper(lo + k, x);
+                }
+            }
+            None => {
+                for (k, grade) in mu[pos][..n].iter_mut().enumerate() {
+                    let term = lo + k;
+                    *grade = plan
+                        .table_grade(axis.grade[term], axis.base + term, x)
+                        .upper;
+                }
+            }
         }
         first[pos] = lo;
         count[pos] = n;
@@ -204,6 +250,52 @@ fn pair_sums(
                 sum_w += g;
                 sum_wz += g * value[cell];
             }
+        }
+    }
+    (sum_w, sum_wz)
+}
+
+/// [`pair_sums`] on two `pairwise` axes: the 2 x 2 cells of each input's two terms that can
+/// be non-zero, with no branches. A cell that did not fire adds exact zeros (its strength
+/// is 0 under any t-norm, and its conclusion finite), which leave the sums' bits as they
+/// are: the same sums as over the fired cells, in the same order.
+#[inline(always)]
+fn window_sums(
+    table: &Table,
+    pair: &[Axis; 2],
+    shapes: [&AxisShapes; 2],
+    value: &[f64],
+    x: &[f64],
+    and: impl Fn(f64, f64) -> f64,
+) -> (f64, f64) {
+    let mut mu = [[0.0; 2]; 2];
+    let mut start = [0; 2];
+    for pos in 0..2 {
+        let axis = &pair[pos];
+        let x = x[axis.input];
+        let j = axis.window(x);
+        mu[pos] = [shapes[pos].upper(j, x), shapes[pos].upper(j + 1, x)];
+        start[pos] = j;
+    }
+    let (outer, inner) = (table.nest[0] as usize, table.nest[1] as usize);
+    let (s_outer, s_inner) = (table.stride[outer] as usize, table.stride[inner] as usize);
+    let (mut sum_w, mut sum_wz) = (0.0, 0.0);
+    for a in 0..2 {
+        for b in 0..2 {
+            let cell = (start[outer] + a) * s_outer + (start[inner] + b) * s_inner;
+            let (m0, m1) = if outer == 0 {
+                (mu[0][a], mu[1][b])
+            } else {
+                (mu[0][b], mu[1][a])
+            };
+            let g = and(m0, m1);
+            let g = if table.unit_weights {
+                g
+            } else {
+                table.weight[cell] * g
+            };
+            sum_w += g;
+            sum_wz += g * value[cell];
         }
     }
     (sum_w, sum_wz)
