@@ -144,16 +144,6 @@ fn pair_grades(plan: &Plan, pair: &[Axis; 2], x: &[f64]) -> PairGrades {
     for (pos, axis) in pair.iter().enumerate() {
         let x = x[axis.input];
         let (lo, hi) = match &axis.shapes {
-            // The two terms that can be non-zero; the cells of the others are skipped as
-            // unfired either way.
-            Some(shapes) if axis.pairwise => {
-                let j = axis.window(x);
-                for term in [j, j + 1] {
-                    (g.lo[pos][term % MAX_TERMS], g.hi[pos][term % MAX_TERMS]) =
-                        shapes.both(term, x);
-                }
-                (j, j + 2)
-            }
             Some(shapes) => {
                 let (lo, hi) = axis.active(x);
                 for term in lo..hi {
@@ -301,6 +291,110 @@ fn window_sums(
     (sum_w, sum_wz)
 }
 
+/// Most fired cells [`pair_cos`] keeps on the stack; more (wide, overlapping terms) take
+/// the general path.
+const MAX_CELLS: usize = 16;
+
+/// The cells of a pair whose upper strength is not 0, in rule order, with their weighted
+/// lower and upper strengths.
+struct Fired {
+    n: usize,
+    cells: [u32; MAX_CELLS],
+    w_lo: [f64; MAX_CELLS],
+    w_hi: [f64; MAX_CELLS],
+}
+
+impl Fired {
+    /// Keeps `cell` unless its upper strength is 0 (written either way, counted only if
+    /// kept: no branch).
+    #[inline(always)]
+    fn keep(&mut self, cell: usize, lo: f64, hi: f64, weight: f64) {
+        let hi_w = weight * hi;
+        let at = self.n % MAX_CELLS;
+        self.cells[at] = cell as u32;
+        self.w_lo[at] = weight * ordered_lower(Interval::new(lo, hi));
+        self.w_hi[at] = hi_w;
+        self.n += usize::from(hi_w != 0.0);
+    }
+}
+
+/// [`Fired`] cells of two `pairwise` axes: the 2 x 2 cells of their windows. True when
+/// some upper strength is positive.
+#[inline(always)]
+fn window_cells(
+    table: &Table,
+    pair: &[Axis; 2],
+    shapes: [&AxisShapes; 2],
+    x: &[f64],
+    and: &impl Fn(f64, f64) -> f64,
+    fired: &mut Fired,
+) -> bool {
+    let mut mu_lo = [[0.0; 2]; 2];
+    let mut mu_hi = [[0.0; 2]; 2];
+    let mut start = [0; 2];
+    for pos in 0..2 {
+        let axis = &pair[pos];
+        let x = x[axis.input];
+        let j = axis.window(x);
+        for t in 0..2 {
+            (mu_lo[pos][t], mu_hi[pos][t]) = shapes[pos].both(j + t, x);
+        }
+        start[pos] = j;
+    }
+    let (outer, inner) = (table.nest[0] as usize, table.nest[1] as usize);
+    let (s_outer, s_inner) = (table.stride[outer] as usize, table.stride[inner] as usize);
+    let mut any = false;
+    for a in 0..2 {
+        for b in 0..2 {
+            let cell = (start[outer] + a) * s_outer + (start[inner] + b) * s_inner;
+            let (t0, t1) = if outer == 0 { (a, b) } else { (b, a) };
+            let hi = and(mu_hi[0][t0], mu_hi[1][t1]);
+            let weight = table.weight[cell];
+            fired.keep(cell, and(mu_lo[0][t0], mu_lo[1][t1]), hi, weight);
+            any |= weight * hi > 0.0;
+        }
+    }
+    any
+}
+
+/// [`Fired`] cells of any pair: the box of active terms. `None` when more than
+/// [`MAX_CELLS`] fire; else true when some upper strength is positive.
+#[inline(always)]
+fn general_cells(
+    table: &Table,
+    pair: &[Axis; 2],
+    plan: &Plan,
+    x: &[f64],
+    and: &impl Fn(f64, f64) -> f64,
+    fired: &mut Fired,
+) -> Option<bool> {
+    let PairGrades {
+        lo: mu_lo,
+        hi: mu_hi,
+        first,
+        last,
+    } = pair_grades(plan, pair, x);
+    let (outer, inner) = (table.nest[0] as usize, table.nest[1] as usize);
+    let (s_outer, s_inner) = (table.stride[outer] as usize, table.stride[inner] as usize);
+    let mut any = false;
+    for i in first[outer]..last[outer] {
+        for j in first[inner]..last[inner] {
+            let cell = i * s_outer + j * s_inner;
+            let (t0, t1) = if outer == 0 { (i, j) } else { (j, i) };
+            let hi = and(mu_hi[0][t0], mu_hi[1][t1]);
+            let weight = table.weight[cell];
+            if weight * hi != 0.0 {
+                if fired.n == MAX_CELLS {
+                    return None;
+                }
+                fired.keep(cell, and(mu_lo[0][t0], mu_lo[1][t1]), hi, weight);
+                any |= weight * hi > 0.0;
+            }
+        }
+    }
+    Some(any)
+}
+
 /// Centre-of-sets type reduction over a pair's fired cells: the points `center_of_sets`
 /// in infer.rs keeps (upper strength not 0), in the same sorted orders.
 #[inline(always)]
@@ -313,43 +407,35 @@ fn pair_cos(
     scratch: &mut Scratch,
     and: impl Fn(f64, f64) -> f64,
 ) -> Option<Reduced> {
-    // Most fired cells kept on the stack; more (wide, overlapping terms) take the general
-    // path.
-    const MAX_CELLS: usize = 16;
-    let PairGrades {
-        lo: mu_lo,
-        hi: mu_hi,
-        first,
-        last,
-    } = pair_grades(plan, pair, &scratch.x);
-    let (outer, inner) = (table.nest[0] as usize, table.nest[1] as usize);
-    let (s_outer, s_inner) = (table.stride[outer] as usize, table.stride[inner] as usize);
-    let mut cells = [0u32; MAX_CELLS];
-    let mut w_lo = [0.0f64; MAX_CELLS];
-    let mut w_hi = [0.0f64; MAX_CELLS];
-    let mut n = 0;
-    let mut fired = false;
-    for i in first[outer]..last[outer] {
-        for j in first[inner]..last[inner] {
-            let cell = i * s_outer + j * s_inner;
-            let (t0, t1) = if outer == 0 { (i, j) } else { (j, i) };
-            let lo = and(mu_lo[0][t0], mu_lo[1][t1]);
-            let hi = and(mu_hi[0][t0], mu_hi[1][t1]);
-            let weight = table.weight[cell];
-            let hi_w = weight * hi;
-            if hi_w != 0.0 {
-                if n == MAX_CELLS {
-                    return None;
-                }
-                cells[n] = cell as u32;
-                w_lo[n] = weight * ordered_lower(Interval::new(lo, hi));
-                w_hi[n] = hi_w;
-                fired |= hi_w > 0.0;
-                n += 1;
-            }
-        }
-    }
-    if !fired {
+    let mut fired = Fired {
+        n: 0,
+        cells: [0; MAX_CELLS],
+        w_lo: [0.0; MAX_CELLS],
+        w_hi: [0.0; MAX_CELLS],
+    };
+    let window = match pair {
+        [Axis {
+            shapes: Some(first),
+            pairwise: true,
+            ..
+        }, Axis {
+            shapes: Some(second),
+            pairwise: true,
+            ..
+        }] => Some([first, second]),
+        _ => None,
+    };
+    let any_fired = match window {
+        Some(shapes) => window_cells(table, pair, shapes, &scratch.x, &and, &mut fired),
+        None => general_cells(table, pair, plan, &scratch.x, &and, &mut fired)?,
+    };
+    let Fired {
+        n,
+        cells,
+        w_lo,
+        w_hi,
+    } = fired;
+    if !any_fired {
         return Some(super::infer::nan_reduced());
     }
     // The point reducers need no sorting: their sums run in rule order, as in
