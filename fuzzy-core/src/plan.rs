@@ -520,9 +520,9 @@ impl Plan {
             }
         }
         if let (Some(table), false) = (table, scratch.recording) {
-            if let Some(reduced) = self.eval_pair(table, scratch) {
+            if let Some(y) = self.eval_pair(table, scratch) {
                 let mut result = Ok(());
-                self.publish(0, reduced, scratch, outputs, &mut result);
+                self.publish_y(0, y, scratch, outputs, &mut result);
                 return result;
             }
         }
@@ -553,7 +553,7 @@ impl Plan {
 
     /// Writes an output from its reduction: the no-fire policy, the range lock, and
     /// `previous`; the first refusal goes to `result`.
-    #[inline]
+    #[inline(always)]
     fn publish(
         &self,
         output_idx: usize,
@@ -563,7 +563,20 @@ impl Plan {
         result: &mut core::result::Result<(), EvalError>,
     ) {
         scratch.reduced[output_idx] = reduced;
-        let (y, refused) = self.outputs[output_idx].finish(reduced.y, scratch.previous[output_idx]);
+        self.publish_y(output_idx, reduced.y, scratch, outputs, result);
+    }
+
+    /// [`Plan::publish`] of an output whose reduction is already in `scratch.reduced`.
+    #[inline(always)]
+    fn publish_y(
+        &self,
+        output_idx: usize,
+        y: f64,
+        scratch: &mut Scratch,
+        outputs: &mut [f64],
+        result: &mut core::result::Result<(), EvalError>,
+    ) {
+        let (y, refused) = self.outputs[output_idx].finish(y, scratch.previous[output_idx]);
         if refused && result.is_ok() {
             *result = Err(EvalError::NoRuleFired { output: output_idx });
         }

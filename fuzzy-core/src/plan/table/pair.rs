@@ -80,11 +80,18 @@ impl Plan {
     /// The only output of a two-input table, computed in registers without recording, or
     /// `None` when the pair kernel does not cover the plan (see [`Scratch::set_recording`]).
     #[inline]
-    pub(in crate::plan) fn eval_pair(
-        &self,
-        table: &Table,
-        scratch: &mut Scratch,
-    ) -> Option<Reduced> {
+    pub(in crate::plan) fn eval_pair(&self, table: &Table, scratch: &mut Scratch) -> Option<f64> {
+        // Stored here, where its fields are in registers: a caller that copied the
+        // returned struct would read it back right after its piecewise stores, which
+        // stalls the load.
+        let reduced = self.pair_reduced(table, scratch)?;
+        scratch.reduced[0] = reduced;
+        Some(reduced.y)
+    }
+
+    /// The reduction of [`Plan::eval_pair`].
+    #[inline(always)]
+    fn pair_reduced(&self, table: &Table, scratch: &mut Scratch) -> Option<Reduced> {
         let pair = table.pair.as_ref()?;
         let and = self.blocks[table.block as usize].and;
         if let Some(value) = &table.fused {
