@@ -238,6 +238,20 @@ impl TypeReducer {
     /// order, `0 <= lo <= hi`; NaN is not a breach).
     #[must_use]
     pub fn reduce(&self, firings: &SortedFirings<'_>) -> Reduced {
+        let mut out = Reduced {
+            y: f64::NAN,
+            y_l: f64::NAN,
+            y_r: f64::NAN,
+            l: NO_SWITCH,
+            r: NO_SWITCH,
+        };
+        self.reduce_into(firings, &mut out);
+        out
+    }
+
+    /// [`TypeReducer::reduce`] into `out`. Hot callers use it: a returned struct that the
+    /// caller copies is read back right after the callee's piecewise stores, which stalls.
+    pub(crate) fn reduce_into(&self, firings: &SortedFirings<'_>, out: &mut Reduced) {
         debug_assert!(well_formed(
             firings.left_c,
             firings.left_lo,
@@ -253,7 +267,7 @@ impl TypeReducer {
             let (y_r, r) = right(firings.right_c, firings.right_lo, firings.right_hi);
             interval(y_l, l, y_r, r)
         };
-        match *self {
+        *out = match *self {
             TypeReducer::Exact => sides(exact_left, exact_right),
             TypeReducer::KarnikMendel => sides(km::km_left, km::km_right),
             // Discrete centre-of-sets input: WEKM's quadrature weights are all 1, which is
@@ -272,7 +286,7 @@ impl TypeReducer {
             TypeReducer::NieTan => point_result(point::nie_tan(firings)),
             TypeReducer::Bmm { m, n } => point_result(point::bmm(firings, m, n)),
             TypeReducer::Lbmm { m, n } => point_result(point::lbmm(firings, m, n)),
-        }
+        };
     }
 
     /// The point reducers (Nie-Tan, BMM, LBMM) on points in any order, which need no
@@ -283,6 +297,7 @@ impl TypeReducer {
     /// (which lets batches accumulate them while firing); equal to [`TypeReducer::reduce`]
     /// up to rounding.
     #[must_use]
+    #[inline]
     pub fn reduce_unsorted(
         &self,
         c_lo: &[f64],

@@ -335,13 +335,19 @@ pub(super) fn full_switches(
     kept_left: &[u32],
     kept_right: &[u32],
 ) -> Reduced {
+    full_switches_in_place(&mut reduced, kept_left, kept_right);
+    reduced
+}
+
+/// [`full_switches`] in place.
+#[inline]
+pub(super) fn full_switches_in_place(reduced: &mut Reduced, kept_left: &[u32], kept_right: &[u32]) {
     if let Some(&l) = kept_left.get(reduced.l as usize) {
         reduced.l = l;
     }
     if let Some(&r) = kept_right.get(reduced.r as usize) {
         reduced.r = r;
     }
-    reduced
 }
 
 impl Plan {

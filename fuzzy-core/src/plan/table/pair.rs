@@ -81,17 +81,6 @@ impl Plan {
     /// `None` when the pair kernel does not cover the plan (see [`Scratch::set_recording`]).
     #[inline]
     pub(in crate::plan) fn eval_pair(&self, table: &Table, scratch: &mut Scratch) -> Option<f64> {
-        // Stored here, where its fields are in registers: a caller that copied the
-        // returned struct would read it back right after its piecewise stores, which
-        // stalls the load.
-        let reduced = self.pair_reduced(table, scratch)?;
-        scratch.reduced[0] = reduced;
-        Some(reduced.y)
-    }
-
-    /// The reduction of [`Plan::eval_pair`].
-    #[inline(always)]
-    fn pair_reduced(&self, table: &Table, scratch: &mut Scratch) -> Option<Reduced> {
         let pair = table.pair.as_ref()?;
         let and = self.blocks[table.block as usize].and;
         if let Some(value) = &table.fused {
@@ -103,7 +92,9 @@ impl Plan {
                 and => pair_sums(table, pair, value, self, scratch, |a, b| and.apply(a, b)),
             };
             let weighted_sum = table.weighted[0].as_ref().is_some_and(|w| w.weighted_sum);
-            return Some(super::infer::finish_weighted(sum_w, sum_wz, weighted_sum));
+            let reduced = super::infer::finish_weighted(sum_w, sum_wz, weighted_sum);
+            scratch.reduced[0] = reduced;
+            return Some(reduced.y);
         }
         let cos = table.cos.as_ref()?;
         let OutputKind::Sugeno { reducer, .. } = &self.outputs[0].kind else {
@@ -413,7 +404,7 @@ fn pair_cos(
     plan: &Plan,
     scratch: &mut Scratch,
     and: impl Fn(f64, f64) -> f64,
-) -> Option<Reduced> {
+) -> Option<f64> {
     let mut fired = Fired {
         n: 0,
         cells: [0; MAX_CELLS],
@@ -436,14 +427,19 @@ fn pair_cos(
         Some(shapes) => window_cells(table, pair, shapes, &scratch.x, &and, &mut fired),
         None => general_cells(table, pair, plan, &scratch.x, &and, &mut fired)?,
     };
+    // Borrowed, not moved: a copy of the arrays would read them back right after their
+    // piecewise stores, which stalls the loads.
     let Fired {
         n,
         cells,
         w_lo,
         w_hi,
-    } = fired;
+    } = &fired;
+    let n = *n;
+    let out = &mut scratch.reduced[0];
     if !any_fired {
-        return Some(super::infer::nan_reduced());
+        *out = super::infer::nan_reduced();
+        return Some(f64::NAN);
     }
     // The point reducers need no sorting: their sums run in rule order, as in
     // `center_of_sets` (the points it keeps besides these add exact zeros).
@@ -454,7 +450,8 @@ fn pair_cos(
         c_hi[k] = cos.right_c[cells[k] as usize];
     }
     if let Some(reduced) = reducer.reduce_unsorted(&c_lo[..n], &c_hi[..n], &w_lo[..n], &w_hi[..n]) {
-        return Some(reduced);
+        *out = reduced;
+        return Some(reduced.y);
     }
     // Kept points in each sorted order. A pair has at most 64 cells, so each order's
     // ranks of the fired cells fit in one bitmask, which lists them ascending with no
@@ -503,17 +500,19 @@ fn pair_cos(
             kept[m] = r;
         }
     }
-    let reduced = reducer.reduce(&SortedFirings {
-        left_c: &left_c[..n],
-        left_lo: &left_lo[..n],
-        left_hi: &left_hi[..n],
-        right_c: &right_c[..n],
-        right_lo: &right_lo[..n],
-        right_hi: &right_hi[..n],
-    });
-    Some(super::infer::full_switches(
-        reduced,
-        &kept_left[..n],
-        &kept_right[..n],
-    ))
+    // Reduced in place, for the same reason.
+    let out = &mut scratch.reduced[0];
+    reducer.reduce_into(
+        &SortedFirings {
+            left_c: &left_c[..n],
+            left_lo: &left_lo[..n],
+            left_hi: &left_hi[..n],
+            right_c: &right_c[..n],
+            right_lo: &right_lo[..n],
+            right_hi: &right_hi[..n],
+        },
+        out,
+    );
+    super::infer::full_switches_in_place(out, &kept_left[..n], &kept_right[..n]);
+    Some(out.y)
 }
