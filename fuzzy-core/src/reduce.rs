@@ -269,7 +269,14 @@ impl TypeReducer {
         };
         *out = match *self {
             TypeReducer::Exact => sides(exact_left, exact_right),
-            TypeReducer::KarnikMendel => sides(km::km_left, km::km_right),
+            TypeReducer::KarnikMendel => {
+                let f = firings;
+                let ((y_l, l), (y_r, r)) = km::km_both(
+                    [f.left_c, f.left_lo, f.left_hi],
+                    [f.right_c, f.right_lo, f.right_hi],
+                );
+                interval(y_l, l, y_r, r)
+            }
             // Discrete centre-of-sets input: WEKM's quadrature weights are all 1, which is
             // EKM (see `wekm_left` for the weighted form).
             TypeReducer::Ekm | TypeReducer::Wekm => sides(km::ekm_left, km::ekm_right),

@@ -24,54 +24,16 @@ use super::{left_at, right_at, switch_index};
 /// rounding when `y` is within an ulp of some `c[k]`). The loop is capped at `n + 2` rounds
 /// and falls back to [`exact_left`] past the cap, or on a 0/0 (a switch point with no weight),
 /// or on NaN input.
-pub(super) fn km_from_left(c: &[f64], lo: &[f64], hi: &[f64], mut k: u32) -> (f64, u32) {
-    let n = c.len();
-    let mut y = left_at(c, lo, hi, k);
-    if y.is_nan() {
-        return exact_left(c, lo, hi);
-    }
-    for _ in 0..n + 2 {
-        let k_new = switch_index(c, y);
-        if k_new == k {
-            return (y, k);
-        }
-        let y_new = left_at(c, lo, hi, k_new);
-        if !(y_new < y) {
-            if y_new.is_nan() {
-                return exact_left(c, lo, hi);
-            }
-            return (y, k);
-        }
-        y = y_new;
-        k = k_new;
-    }
-    exact_left(c, lo, hi)
+pub(super) fn km_from_left(c: &[f64], lo: &[f64], hi: &[f64], k: u32) -> (f64, u32) {
+    let side = Side::<true> { c, lo, hi };
+    side.finish(side.run(side.from(k)))
 }
 
 /// KM Steps 2 to 5 from the switch point `k`, for the right end (mirror of
 /// [`km_from_left`]: `y` strictly increases while the switch point changes).
-pub(super) fn km_from_right(c: &[f64], lo: &[f64], hi: &[f64], mut k: u32) -> (f64, u32) {
-    let n = c.len();
-    let mut y = right_at(c, lo, hi, k);
-    if y.is_nan() {
-        return exact_right(c, lo, hi);
-    }
-    for _ in 0..n + 2 {
-        let k_new = switch_index(c, y);
-        if k_new == k {
-            return (y, k);
-        }
-        let y_new = right_at(c, lo, hi, k_new);
-        if !(y_new > y) {
-            if y_new.is_nan() {
-                return exact_right(c, lo, hi);
-            }
-            return (y, k);
-        }
-        y = y_new;
-        k = k_new;
-    }
-    exact_right(c, lo, hi)
+pub(super) fn km_from_right(c: &[f64], lo: &[f64], hi: &[f64], k: u32) -> (f64, u32) {
+    let side = Side::<false> { c, lo, hi };
+    side.finish(side.run(side.from(k)))
 }
 
 /// KM Step 1: `y` with the weights `(lo + hi) / 2` (the 1/2 cancels), or `None` when that
@@ -91,19 +53,139 @@ fn mean_start(c: &[f64], lo: &[f64], hi: &[f64]) -> Option<f64> {
     (den > 0.0 && !y.is_nan()).then_some(y)
 }
 
-/// Karnik-Mendel, left end: Step 1 starts from the mean weights, then [`km_from_left`].
-pub(super) fn km_left(c: &[f64], lo: &[f64], hi: &[f64]) -> (f64, u32) {
-    match mean_start(c, lo, hi) {
-        Some(y) => km_from_left(c, lo, hi, switch_index(c, y)),
-        None => exact_left(c, lo, hi),
+/// Karnik-Mendel for both ends: Step 1 starts from the mean weights, then the rounds of
+/// [`km_from_left`] and [`km_from_right`], interleaved. Each round waits on a division and
+/// a search, and the two ends' chains are independent, so the processor overlaps them.
+pub(super) fn km_both(
+    [lc, llo, lhi]: [&[f64]; 3],
+    [rc, rlo, rhi]: [&[f64]; 3],
+) -> ((f64, u32), (f64, u32)) {
+    let left = Side::<true> {
+        c: lc,
+        lo: llo,
+        hi: lhi,
+    };
+    let right = Side::<false> {
+        c: rc,
+        lo: rlo,
+        hi: rhi,
+    };
+    let (mut l, mut r) = (left.start(), right.start());
+    while l.running() || r.running() {
+        l = left.step(l);
+        r = right.step(r);
+    }
+    (left.finish(l), right.finish(r))
+}
+
+/// One end's points for the KM iteration: `LEFT` for `y_l`, else `y_r`.
+#[derive(Clone, Copy)]
+struct Side<'a, const LEFT: bool> {
+    c: &'a [f64],
+    lo: &'a [f64],
+    hi: &'a [f64],
+}
+
+/// Where one end's KM iteration stands.
+#[derive(Clone, Copy)]
+enum Km {
+    /// At `y` with switch point `k`, `rounds` rounds left before giving up.
+    Running {
+        y: f64,
+        k: u32,
+        rounds: usize,
+    },
+    Done(f64, u32),
+    /// 0/0, NaN input, or no fixed point within the cap: the exact reducer decides.
+    Exact,
+}
+
+impl Km {
+    #[inline(always)]
+    fn running(&self) -> bool {
+        matches!(self, Km::Running { .. })
     }
 }
 
-/// Karnik-Mendel, right end: Step 1 starts from the mean weights, then [`km_from_right`].
-pub(super) fn km_right(c: &[f64], lo: &[f64], hi: &[f64]) -> (f64, u32) {
-    match mean_start(c, lo, hi) {
-        Some(y) => km_from_right(c, lo, hi, switch_index(c, y)),
-        None => exact_right(c, lo, hi),
+impl<const LEFT: bool> Side<'_, LEFT> {
+    /// `y` at switch point `k` (see [`left_at`], [`right_at`]).
+    #[inline(always)]
+    fn at(&self, k: u32) -> f64 {
+        if LEFT {
+            left_at(self.c, self.lo, self.hi, k)
+        } else {
+            right_at(self.c, self.lo, self.hi, k)
+        }
+    }
+
+    /// Step 1: the mean weights' `y`, then its switch point.
+    #[inline(always)]
+    fn start(&self) -> Km {
+        match mean_start(self.c, self.lo, self.hi) {
+            Some(y) => self.from(switch_index(self.c, y)),
+            None => Km::Exact,
+        }
+    }
+
+    /// Step 2 at switch point `k`; the iteration may go `n + 2` rounds.
+    #[inline(always)]
+    fn from(&self, k: u32) -> Km {
+        let y = self.at(k);
+        if y.is_nan() {
+            return Km::Exact;
+        }
+        Km::Running {
+            y,
+            k,
+            rounds: self.c.len() + 2,
+        }
+    }
+
+    /// Steps 3 to 5, one round: the switch point of `y`; stop if it is `k`, else move
+    /// there. Stops too when `y` fails to improve (see [`km_from_left`]).
+    #[inline(always)]
+    fn step(&self, km: Km) -> Km {
+        let Km::Running { y, k, rounds } = km else {
+            return km;
+        };
+        if rounds == 0 {
+            return Km::Exact;
+        }
+        let k_new = switch_index(self.c, y);
+        if k_new == k {
+            return Km::Done(y, k);
+        }
+        let y_new = self.at(k_new);
+        let better = if LEFT { y_new < y } else { y_new > y };
+        if !better {
+            return if y_new.is_nan() {
+                Km::Exact
+            } else {
+                Km::Done(y, k)
+            };
+        }
+        Km::Running {
+            y: y_new,
+            k: k_new,
+            rounds: rounds - 1,
+        }
+    }
+
+    #[inline(always)]
+    fn run(&self, mut km: Km) -> Km {
+        while km.running() {
+            km = self.step(km);
+        }
+        km
+    }
+
+    #[inline(always)]
+    fn finish(&self, km: Km) -> (f64, u32) {
+        match km {
+            Km::Done(y, k) => (y, k),
+            _ if LEFT => exact_left(self.c, self.lo, self.hi),
+            _ => exact_right(self.c, self.lo, self.hi),
+        }
     }
 }
 
