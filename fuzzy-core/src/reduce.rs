@@ -290,10 +290,20 @@ impl TypeReducer {
                 let y_r = 0.5 * (b.y_r_inner + b.y_r_outer);
                 interval(y_l, NO_SWITCH, y_r, NO_SWITCH)
             }
-            TypeReducer::NieTan => point_result(point::nie_tan(firings)),
-            TypeReducer::Bmm { m, n } => point_result(point::bmm(firings, m, n)),
-            TypeReducer::Lbmm { m, n } => point_result(point::lbmm(firings, m, n)),
+            TypeReducer::NieTan => Reduced::point(point::nie_tan(firings)),
+            TypeReducer::Bmm { m, n } => Reduced::point(point::bmm(firings, m, n)),
+            TypeReducer::Lbmm { m, n } => Reduced::point(point::lbmm(firings, m, n)),
         };
+    }
+
+    /// True for the point reducers (Nie-Tan, BMM, LBMM): they need no sorted points (see
+    /// [`TypeReducer::reduce_unsorted`]).
+    #[must_use]
+    pub fn is_point(&self) -> bool {
+        matches!(
+            self,
+            TypeReducer::NieTan | TypeReducer::Bmm { .. } | TypeReducer::Lbmm { .. }
+        )
     }
 
     /// The point reducers (Nie-Tan, BMM, LBMM) on points in any order, which need no
@@ -312,15 +322,27 @@ impl TypeReducer {
         lo: &[f64],
         hi: &[f64],
     ) -> Option<Reduced> {
-        let y = match *self {
+        self.unsorted_y(c_lo, c_hi, lo, hi).map(Reduced::point)
+    }
+
+    /// The crisp output of [`TypeReducer::reduce_unsorted`]: a float comes back in a
+    /// register, where a returned struct goes through memory.
+    #[inline]
+    pub(crate) fn unsorted_y(
+        &self,
+        c_lo: &[f64],
+        c_hi: &[f64],
+        lo: &[f64],
+        hi: &[f64],
+    ) -> Option<f64> {
+        Some(match *self {
             TypeReducer::NieTan => point::nie_tan_of(point::unsorted_sums(c_lo, c_hi, lo, hi)),
             TypeReducer::Bmm { m, n } => {
                 point::bmm_of(point::unsorted_sums(c_lo, c_hi, lo, hi), m, n)
             }
             TypeReducer::Lbmm { m, n } => point::lbmm_unsorted(c_lo, c_hi, lo, hi, m, n),
             _ => return None,
-        };
-        Some(point_result(y))
+        })
     }
 
     /// [`reduce`](TypeReducer::reduce), or `None` when the output is NaN (nothing fired,
@@ -400,14 +422,18 @@ fn interval(y_l: f64, l: u32, y_r: f64, r: u32) -> Reduced {
     }
 }
 
-#[inline]
-fn point_result(y: f64) -> Reduced {
-    Reduced {
-        y,
-        y_l: y,
-        y_r: y,
-        l: NO_SWITCH,
-        r: NO_SWITCH,
+impl Reduced {
+    /// The reduction of a point reducer (or a type-1 output): both ends at `y`, no switch
+    /// points.
+    #[inline]
+    pub(crate) fn point(y: f64) -> Reduced {
+        Reduced {
+            y,
+            y_l: y,
+            y_r: y,
+            l: NO_SWITCH,
+            r: NO_SWITCH,
+        }
     }
 }
 

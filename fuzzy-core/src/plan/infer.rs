@@ -5,14 +5,14 @@
 
 use super::*;
 use crate::defuzz;
-use crate::reduce::{SortedFirings, NO_SWITCH};
+use crate::reduce::SortedFirings;
 
 impl Plan {
     /// Infers one output from the firing strengths.
     pub(crate) fn infer(&self, output: &OutputPlan, scratch: &mut Scratch) -> Reduced {
         let links = &self.links[output.links.start as usize..output.links.end as usize];
         match &output.kind {
-            OutputKind::MamdaniExact(exact) => point_reduced(exact.defuzzify(
+            OutputKind::MamdaniExact(exact) => Reduced::point(exact.defuzzify(
                 (output.min, output.max),
                 links.iter().map(|link| {
                     (
@@ -74,7 +74,7 @@ impl Plan {
                 }
                 match self.kind {
                     SystemType::Type1 => {
-                        point_reduced(defuzz::defuzzify(*defuzzifier, *points, xs, agg_hi))
+                        Reduced::point(defuzz::defuzzify(*defuzzifier, *points, xs, agg_hi))
                     }
                     SystemType::Interval2 => reducer.reduce(&SortedFirings {
                         left_c: xs,
@@ -414,23 +414,12 @@ pub(super) fn finish_weighted(sum_w: f64, sum_wz: f64, weighted_sum: bool) -> Re
     if !(sum_w > 0.0) {
         return nan_reduced();
     }
-    point_reduced(if weighted_sum { sum_wz } else { sum_wz / sum_w })
-}
-
-#[inline]
-fn point_reduced(y: f64) -> Reduced {
-    Reduced {
-        y,
-        y_l: y,
-        y_r: y,
-        l: NO_SWITCH,
-        r: NO_SWITCH,
-    }
+    Reduced::point(if weighted_sum { sum_wz } else { sum_wz / sum_w })
 }
 
 #[inline]
 pub(super) fn nan_reduced() -> Reduced {
-    point_reduced(f64::NAN)
+    Reduced::point(f64::NAN)
 }
 
 /// Sorts `indices` (filled with 0..n) by `keys`, ascending; stable.

@@ -443,15 +443,17 @@ fn pair_cos(
     }
     // The point reducers need no sorting: their sums run in rule order, as in
     // `center_of_sets` (the points it keeps besides these add exact zeros).
-    let mut c_lo = [0.0f64; MAX_CELLS];
-    let mut c_hi = [0.0f64; MAX_CELLS];
-    for k in 0..n {
-        c_lo[k] = cos.left_c[cells[k] as usize];
-        c_hi[k] = cos.right_c[cells[k] as usize];
-    }
-    if let Some(reduced) = reducer.reduce_unsorted(&c_lo[..n], &c_hi[..n], &w_lo[..n], &w_hi[..n]) {
-        *out = reduced;
-        return Some(reduced.y);
+    if reducer.is_point() {
+        let mut c_lo = [0.0f64; MAX_CELLS];
+        let mut c_hi = [0.0f64; MAX_CELLS];
+        for k in 0..n {
+            c_lo[k] = cos.left_c[cells[k] as usize];
+            c_hi[k] = cos.right_c[cells[k] as usize];
+        }
+        if let Some(y) = reducer.unsorted_y(&c_lo[..n], &c_hi[..n], &w_lo[..n], &w_hi[..n]) {
+            *out = Reduced::point(y);
+            return Some(y);
+        }
     }
     // Kept points in each sorted order. A pair has at most 64 cells, so each order's
     // ranks of the fired cells fit in one bitmask, which lists them ascending with no
