@@ -583,12 +583,17 @@ fn touching_table(
                 Mf::triangle(left, peak, right)
             }
             .expect("valid shape");
-            let set = if it2 {
+            // Lower functions as a scaled copy, or as MATLAB's scale without lag (the .fz
+            // `lower height h`).
+            let set = if it2 && rng.chance(0.5) {
                 let lower = upper
                     .clone()
                     .with_height(rng.range(0.1, 1.0))
                     .expect("height in [0, 1]");
                 IntervalMf::new(upper, lower).expect("a scaled copy lies below")
+            } else if it2 {
+                IntervalMf::scaled(upper, rng.range(0.1, 1.0), [0.0, 0.0])
+                    .expect("valid scaled lower")
             } else {
                 IntervalMf::from_type1(upper)
             };

@@ -372,6 +372,11 @@ fn grade_of(mf: &IntervalMf, kind: SystemType) -> Grade {
         (_, Lower::Explicit(lower)) if lower.shape() == upper.shape() => {
             LowerHeight::Scaled(lower.height())
         }
+        // No lag: `height * (unit - 0) / (1 - 0)` is `height * unit` exactly (the .fz
+        // `lower height h`).
+        (_, Lower::Scaled { height, lag, .. }) if *lag == [0.0, 0.0] => {
+            LowerHeight::Scaled(*height)
+        }
         _ => return Grade::General,
     };
     match *upper.shape() {
