@@ -18,10 +18,12 @@ impl Plan {
         scratch: &mut Scratch,
         and: impl Fn(f64, f64) -> f64,
     ) -> Option<(f64, f64)> {
-        let mut first = [0usize; 2];
-        let mut last = [0usize; 2];
-        let mut mu_lo = [[0.0f64; MAX_TERMS]; 2];
-        let mut mu_hi = [[0.0f64; MAX_TERMS]; 2];
+        let PairGrades {
+            lo: mu_lo,
+            hi: mu_hi,
+            first,
+            last,
+        } = pair_grades(self, pair, &scratch.x);
         for (pos, axis) in pair.iter().enumerate() {
             let base = axis.base;
             let stale = (scratch.active_count[axis.input] as usize).min(MAX_TERMS);
@@ -29,22 +31,16 @@ impl Plan {
                 scratch.mu_lo[base + term as usize] = 0.0;
                 scratch.mu_hi[base + term as usize] = 0.0;
             }
-            let x = scratch.x[axis.input];
-            let (lo, hi) = axis.active(x);
-            for term in lo..hi {
-                let grade = self.table_grade(axis.grade[term], base + term, x);
-                mu_lo[pos][term] = grade.lower;
-                mu_hi[pos][term] = grade.upper;
-            }
-            let n = hi - lo;
+            let (lo, hi) = (first[pos], last[pos]);
             scratch.mu_lo[base + lo..base + hi].copy_from_slice(&mu_lo[pos][lo..hi]);
             scratch.mu_hi[base + lo..base + hi].copy_from_slice(&mu_hi[pos][lo..hi]);
-            for (k, term) in scratch.active_terms[base..base + n].iter_mut().enumerate() {
+            for (k, term) in scratch.active_terms[base..base + hi - lo]
+                .iter_mut()
+                .enumerate()
+            {
                 *term = (lo + k) as u32;
             }
-            scratch.active_count[axis.input] = n as u32;
-            first[pos] = lo;
-            last[pos] = hi;
+            scratch.active_count[axis.input] = (hi - lo) as u32;
         }
         let (outer, inner) = (table.nest[0] as usize, table.nest[1] as usize);
         let (s_outer, s_inner) = (table.stride[outer] as usize, table.stride[inner] as usize);
