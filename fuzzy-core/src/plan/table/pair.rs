@@ -162,7 +162,7 @@ fn pair_grades(plan: &Plan, pair: &[Axis; 2], x: &[f64]) -> PairGrades {
 }
 
 /// The sums of a type-1 weighted average over a pair's fired cells, in rule order, as
-/// `weighted` in infer.rs. Upper grades only, kept compactly (term `first + k` at `k`).
+/// `weighted` in infer.rs.
 #[inline(always)]
 fn pair_sums(
     table: &Table,
@@ -186,45 +186,22 @@ fn pair_sums(
             return window_sums(table, pair, [first, second], value, &scratch.x, and);
         }
     }
-    let mut mu = [[0.0f64; MAX_TERMS]; 2];
-    let mut first = [0usize; 2];
-    let mut count = [0usize; 2];
-    for (pos, axis) in pair.iter().enumerate() {
-        let x = scratch.x[axis.input];
-        let (lo, hi) = axis.active(x);
-        let n = hi - lo;
-        match &axis.shapes {
-            Some(shapes) => {
-                for (k, grade) in mu[pos][..n].iter_mut().enumerate() {
-                    *grade = shapes.upper(lo + k, x);
-                }
-            }
-            None => {
-                for (k, grade) in mu[pos][..n].iter_mut().enumerate() {
-                    let term = lo + k;
-                    *grade = plan
-                        .table_grade(axis.grade[term], axis.base + term, x)
-                        .upper;
-                }
-            }
-        }
-        first[pos] = lo;
-        count[pos] = n;
-    }
+    let PairGrades {
+        hi: mu,
+        first,
+        last,
+        ..
+    } = pair_grades(plan, pair, &scratch.x);
     let (outer, inner) = (table.nest[0] as usize, table.nest[1] as usize);
     let (s_outer, s_inner) = (table.stride[outer] as usize, table.stride[inner] as usize);
     let (mut sum_w, mut sum_wz) = (0.0, 0.0);
-    for a in 0..count[outer] {
-        for b in 0..count[inner] {
-            let cell = (first[outer] + a) * s_outer + (first[inner] + b) * s_inner;
-            let (m0, m1) = if outer == 0 {
-                (mu[0][a], mu[1][b])
-            } else {
-                (mu[0][b], mu[1][a])
-            };
+    for i in first[outer]..last[outer] {
+        for j in first[inner]..last[inner] {
+            let cell = i * s_outer + j * s_inner;
+            let (t0, t1) = if outer == 0 { (i, j) } else { (j, i) };
             // The `and` chain in load order, as `rule_grade`; then the weight (1 * x = x
             // exactly, so unit weights are skipped).
-            let g = and(m0, m1);
+            let g = and(mu[0][t0], mu[1][t1]);
             let g = if table.unit_weights {
                 g
             } else {
