@@ -37,7 +37,7 @@ use crate::plan::{
 };
 use crate::reduce::TypeReducer;
 use crate::rule::Activation;
-use crate::select::{slopes, trapezoid_select, triangle_select};
+use crate::select::{min_form, slopes, trapezoid_min, trapezoid_select, triangle_select, Slopes};
 use crate::system::{NoFire, OutOfRange, SystemType};
 use alloc::vec;
 use alloc::vec::Vec;
@@ -97,6 +97,8 @@ pub struct BatchScratch {
     kernels: Vec<OutputKernel>,
     /// A rule table fired and inferred in one pass (see [`TableKernel`]).
     table: Option<TableKernel>,
+    /// The rule table's kernel straight from columns to column, when it has one.
+    fused: Option<FusedTable>,
     /// True for rule tables without a [`TableKernel`] whose scalar pair kernel applies:
     /// each point is evaluated by [`Plan::eval`].
     pair_per_point: bool,
@@ -209,6 +211,7 @@ impl BatchScratch {
             all_chains: false,
             kernels: vec![OutputKernel::PerPoint; n_outputs],
             table: None,
+            fused: None,
             pair_per_point: false,
             scalar: Scratch::new(plan),
             previous: vec![f64::NAN; n_outputs],
@@ -256,6 +259,10 @@ impl Plan {
     ) -> Result<(), EvalError> {
         let n = self.check_columns(inputs, outputs)?;
         self.prepare(scratch);
+        if let (Some(fused), [output]) = (&scratch.fused, &mut *outputs) {
+            self.eval_fused(fused, inputs, output);
+            return Ok(());
+        }
         let mut start = 0;
         while start < n {
             let len = LANES.min(n - start);
@@ -373,6 +380,7 @@ impl Plan {
                     )
             });
         scratch.table = self.table_kernel(scratch);
+        scratch.fused = self.fused_table(scratch);
         scratch.pair_per_point = scratch.table.is_none()
             && self.outputs.len() == 1
             && self.table.as_ref().is_some_and(|t| t.has_pair_kernel())
@@ -1344,4 +1352,487 @@ fn exact_search<const LEFT: bool>(
         y[l] = if valid { v } else { f64::NAN };
     }
     y
+}
+
+/// Four lanes: the width of a 256-bit register of `f64`. The fused kernel is written in
+/// these, one operation per method on all four lanes, the form the compiler reliably turns
+/// into one vector instruction (loops over a group's lanes came out as a mix of widths).
+#[derive(Clone, Copy, Debug)]
+struct F4([f64; 4]);
+
+impl F4 {
+    const ZERO: F4 = F4([0.0; 4]);
+
+    #[inline(always)]
+    fn splat(v: f64) -> F4 {
+        F4([v; 4])
+    }
+
+    #[inline(always)]
+    fn zip(self, other: F4, f: impl Fn(f64, f64) -> f64) -> F4 {
+        let (a, b) = (self.0, other.0);
+        F4([f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])])
+    }
+
+    #[inline(always)]
+    fn add(self, other: F4) -> F4 {
+        self.zip(other, |a, b| a + b)
+    }
+
+    #[inline(always)]
+    fn mul(self, other: F4) -> F4 {
+        self.zip(other, |a, b| a * b)
+    }
+}
+
+/// Registers of four lanes per group of a [`FusedTable`]: two, so that each sum has two
+/// independent dependency chains while the group's quantities fit the register file.
+const FUSED_VECS: usize = 2;
+
+/// Points per group of a [`FusedTable`].
+const FUSED_LANES: usize = 4 * FUSED_VECS;
+
+/// Most terms per input of a [`FusedTable`].
+const FUSED_TERMS: usize = 8;
+
+/// One quantity over a group's lanes.
+type Group = [F4; FUSED_VECS];
+
+const GROUP_ZERO: Group = [F4::ZERO; FUSED_VECS];
+
+/// A two-input rule table with one output under a lane kernel, evaluated straight from the
+/// input columns into the output column, a group of [`FUSED_LANES`] points at a time:
+/// input policies, grades, every cell in rule order (dense: an unfired cell adds exact
+/// zeros, as in [`TableKernel`]), the reduction and the output policies, in registers or
+/// a few hundred bytes of stack, with nothing stored per rule or per slot.
+///
+/// Chosen when the per-chunk path would compute the same thing with the default pieces:
+/// triangles and trapezoids with the same or a same-shape lower function, product `and`,
+/// finite conclusions and weights, and output policies that do not look at the point
+/// before.
+#[derive(Clone, Debug)]
+struct FusedTable {
+    /// Input of the outer and inner axes (the rule index varies slowest along the outer).
+    input: [usize; 2],
+    n_terms: [usize; 2],
+    /// Indexed by axis and term.
+    term: [[FusedTerm; FUSED_TERMS]; 2],
+    /// Indexed by `i * n_terms[1] + j` for outer term `i` and inner term `j` (rule order):
+    /// the rule weight and the conclusion (type-1) or consequent midpoint (IT2).
+    weight: [f64; FUSED_TERMS * FUSED_TERMS],
+    value: [f64; FUSED_TERMS * FUSED_TERMS],
+    /// Every weight is 1 (1 * x = x exactly: the products are skipped).
+    unit_weights: bool,
+    output: FusedOutput,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum FusedOutput {
+    /// Type-1 weighted average (or sum).
+    Weighted { weighted_sum: bool },
+    /// IT2 BMM(m, n), or Nie-Tan when `None`.
+    Point { bmm: Option<(f64, f64)> },
+}
+
+/// One term of a [`FusedTable`]: the unit grade, then the heights.
+#[derive(Clone, Copy, Debug)]
+struct FusedTerm {
+    shape: FusedShape,
+    /// The upper height (1 is skipped: 1 * t = t exactly).
+    height: f64,
+    /// The height of a same-shape lower function: `min(lower_height * t, height * t)`;
+    /// `None` when the lower function is the upper one.
+    lower_height: Option<f64>,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum FusedShape {
+    /// [`trapezoid_min`] (finite corners).
+    Min {
+        a: f64,
+        d: f64,
+        widths: [f64; 2],
+        slopes: Slopes,
+        plateau: bool,
+    },
+    /// [`triangle_select`] (infinite shoulders).
+    Triangle { a: f64, b: f64, c: f64 },
+    /// [`trapezoid_select`].
+    Trapezoid { a: f64, b: f64, c: f64, d: f64 },
+}
+
+impl FusedShape {
+    /// The unit grade of a triangle (`b == c`, `triangle` true) or trapezoid.
+    fn new(a: f64, b: f64, c: f64, d: f64, triangle: bool) -> FusedShape {
+        let slopes = slopes(b - a, d - c);
+        if min_form(a, b, c, d) {
+            FusedShape::Min {
+                a,
+                d,
+                widths: [b - a, d - c],
+                slopes,
+                plateau: b < c,
+            }
+        } else if triangle {
+            FusedShape::Triangle { a, b, c: d }
+        } else {
+            FusedShape::Trapezoid { a, b, c, d }
+        }
+    }
+}
+
+impl FusedTerm {
+    /// The term of a slot's lane kernel, when it has a fused form.
+    fn of(kernel: MembershipKernel) -> Option<FusedTerm> {
+        let (shape, lower) = match kernel {
+            MembershipKernel::Triangle { a, b, c, lower } => {
+                (FusedShape::new(a, b, b, c, true), lower)
+            }
+            MembershipKernel::Trapezoid { a, b, c, d, lower } => {
+                (FusedShape::new(a, b, c, d, false), lower)
+            }
+            MembershipKernel::PerPoint => return None,
+        };
+        let (height, lower_height) = match lower {
+            LowerKernel::Same { height } => (height, None),
+            LowerKernel::SameShape {
+                height,
+                lower_height,
+            } => (height, Some(lower_height)),
+            LowerKernel::Scaled { .. } => return None,
+        };
+        Some(FusedTerm {
+            shape,
+            height,
+            lower_height,
+        })
+    }
+
+    /// Upper and lower grades over a chunk, as [`IntervalMf::eval`] (the lower ones only
+    /// when `lower` is true). One loop per case, so that the case is not decided per lane.
+    #[inline(always)]
+    fn grades(&self, x: &Lane, lower: bool, mu_lo: &mut Lane, mu_hi: &mut Lane) {
+        match self.shape {
+            FusedShape::Min {
+                a,
+                d,
+                widths,
+                slopes: exact @ Some(_),
+                plateau: true,
+            } => {
+                for l in 0..LANES {
+                    mu_hi[l] = trapezoid_min(a, d, widths, exact, true, x[l]);
+                }
+            }
+            FusedShape::Min {
+                a,
+                d,
+                widths,
+                slopes: exact @ Some(_),
+                plateau: false,
+            } => {
+                for l in 0..LANES {
+                    mu_hi[l] = trapezoid_min(a, d, widths, exact, false, x[l]);
+                }
+            }
+            FusedShape::Min {
+                a,
+                d,
+                widths,
+                slopes: None,
+                plateau,
+            } => {
+                for l in 0..LANES {
+                    mu_hi[l] = trapezoid_min(a, d, widths, None, plateau, x[l]);
+                }
+            }
+            FusedShape::Triangle { a, b, c } => triangle(x, a, b, c, mu_hi),
+            FusedShape::Trapezoid { a, b, c, d } => trapezoid(x, a, b, c, d, mu_hi),
+        }
+        match self.lower_height {
+            Some(lower_height) if lower => {
+                for l in 0..LANES {
+                    let t = mu_hi[l];
+                    let upper = self.height * t;
+                    mu_lo[l] = (lower_height * t).min(upper);
+                    mu_hi[l] = upper;
+                }
+            }
+            _ => {
+                if self.height != 1.0 {
+                    for l in 0..LANES {
+                        mu_hi[l] *= self.height;
+                    }
+                }
+                if lower {
+                    *mu_lo = *mu_hi;
+                }
+            }
+        }
+    }
+}
+
+impl Plan {
+    /// The [`FusedTable`] of a plan whose [`TableKernel`] applies, when its pieces have
+    /// fused forms (see there).
+    fn fused_table(&self, scratch: &BatchScratch) -> Option<FusedTable> {
+        let kernel = scratch.table?;
+        let (TableKernel::Weighted { layout, .. } | TableKernel::Point { layout, .. }) = kernel;
+        let output = &self.outputs[0];
+        if matches!(output.no_fire, NoFire::Previous | NoFire::Error)
+            || layout.outer_terms > FUSED_TERMS
+            || layout.inner_terms > FUSED_TERMS
+        {
+            return None;
+        }
+        let table = self.table.as_ref()?;
+        let weights = table.weights();
+        // Load position of the outer and inner axes.
+        let position = if layout.outer_first { [0, 1] } else { [1, 0] };
+        let n_terms = [layout.outer_terms, layout.inner_terms];
+        let placeholder = FusedTerm {
+            shape: FusedShape::Triangle {
+                a: 0.0,
+                b: 0.0,
+                c: 0.0,
+            },
+            height: 1.0,
+            lower_height: None,
+        };
+        let mut fused = FusedTable {
+            input: [0; 2],
+            n_terms,
+            term: [[placeholder; FUSED_TERMS]; 2],
+            weight: [1.0; FUSED_TERMS * FUSED_TERMS],
+            value: [0.0; FUSED_TERMS * FUSED_TERMS],
+            unit_weights: true,
+            output: match kernel {
+                TableKernel::Weighted { weighted_sum, .. } => {
+                    FusedOutput::Weighted { weighted_sum }
+                }
+                TableKernel::Point { bmm, .. } => FusedOutput::Point { bmm },
+            },
+        };
+        for axis in 0..2 {
+            let first_slot = layout.slot[position[axis]];
+            fused.input[axis] = scratch.slot_input[first_slot] as usize;
+            for term in 0..n_terms[axis] {
+                fused.term[axis][term] = FusedTerm::of(scratch.membership[first_slot + term])?;
+            }
+        }
+        let values: &[f64] = match kernel {
+            TableKernel::Weighted { .. } => table.fused_weighted()?.0,
+            TableKernel::Point { .. } => cos_of(output).mid.get(layout.first_rule..)?,
+        };
+        for i in 0..n_terms[0] {
+            for j in 0..n_terms[1] {
+                let cell = i * layout.outer_stride + j * layout.inner_stride;
+                let k = i * n_terms[1] + j;
+                fused.weight[k] = *weights.get(cell)?;
+                fused.value[k] = *values.get(cell)?;
+            }
+        }
+        fused.unit_weights = fused.weight.iter().all(|&w| w == 1.0);
+        let finite = fused
+            .weight
+            .iter()
+            .chain(&fused.value)
+            .all(|v| v.is_finite());
+        finite.then_some(fused)
+    }
+
+    /// Evaluates a batch with a [`FusedTable`] (columns checked), in chunks of [`LANES`]
+    /// points: grades over the chunk, then the cells over groups of [`FUSED_LANES`] with
+    /// the sums in registers.
+    #[inline(never)]
+    fn eval_fused(&self, fused: &FusedTable, inputs: &[&[f64]], output: &mut [f64]) {
+        let n = output.len();
+        // Written before read: each chunk grades the terms its cells load.
+        let mut mu_lo = [[ZERO; FUSED_TERMS]; 2];
+        let mut mu_hi = [[ZERO; FUSED_TERMS]; 2];
+        let mut start = 0;
+        while start < n {
+            let len = LANES.min(n - start);
+            let y = self.fused_chunk(fused, inputs, start, len, &mut mu_lo, &mut mu_hi);
+            output[start..start + len].copy_from_slice(&y[..len]);
+            start += len;
+        }
+    }
+
+    /// Points `start..start + len` (`len <= LANES`) of a [`FusedTable`]; the lanes past
+    /// `len` repeat the last point.
+    #[inline(always)]
+    fn fused_chunk(
+        &self,
+        fused: &FusedTable,
+        inputs: &[&[f64]],
+        start: usize,
+        len: usize,
+        mu_lo: &mut [[Lane; FUSED_TERMS]; 2],
+        mu_hi: &mut [[Lane; FUSED_TERMS]; 2],
+    ) -> Lane {
+        debug_assert!((1..=LANES).contains(&len));
+        let it2 = matches!(fused.output, FusedOutput::Point { .. });
+        // 1. Inputs, as in `chunk`.
+        let mut refused = [0u64; LANES];
+        let mut x = [ZERO; 2];
+        for axis in 0..2 {
+            let input_idx = fused.input[axis];
+            let column = &inputs[input_idx][start..start + len];
+            let x = &mut x[axis];
+            if len == LANES {
+                x.copy_from_slice(column);
+            } else {
+                for l in 0..LANES {
+                    x[l] = column[l.min(len - 1)];
+                }
+            }
+            let plan = &self.inputs[input_idx];
+            let (min, max) = (plan.min, plan.max);
+            let error = plan.out_of_range == OutOfRange::Error;
+            let clamp = plan.out_of_range == OutOfRange::Clamp;
+            for l in 0..LANES {
+                let v = x[l];
+                let outside = v < min || v > max;
+                refused[l] |= u64::from(v.is_nan() || (error && outside));
+                let clamped = if v < min {
+                    min
+                } else if v > max {
+                    max
+                } else {
+                    v
+                };
+                x[l] = if clamp { clamped } else { v };
+            }
+        }
+        // 2. Grades. Refused (NaN) lanes compute something harmless, never written out.
+        for axis in 0..2 {
+            for term in 0..fused.n_terms[axis] {
+                fused.term[axis][term].grades(
+                    &x[axis],
+                    it2,
+                    &mut mu_lo[axis][term],
+                    &mut mu_hi[axis][term],
+                );
+            }
+        }
+        // 3 and 4. Cells in rule order. Grades are finite and non-negative, so an unfired
+        // cell adds +0.0 to every sum (which starts at +0.0): the scalar code's skip.
+        let [n_outer, n_inner] = fused.n_terms;
+        let group = |lanes: &Lane, g: usize, v: usize| -> F4 {
+            let at = g * FUSED_LANES + 4 * v;
+            F4([lanes[at], lanes[at + 1], lanes[at + 2], lanes[at + 3]])
+        };
+        let mut y = ZERO;
+        for g in 0..LANES / FUSED_LANES {
+            let mut out = GROUP_ZERO;
+            match fused.output {
+                FusedOutput::Weighted { weighted_sum } => {
+                    let (mut sum_w, mut sum_wz) = (GROUP_ZERO, GROUP_ZERO);
+                    for i in 0..n_outer {
+                        let a: Group = core::array::from_fn(|v| group(&mu_hi[0][i], g, v));
+                        for j in 0..n_inner {
+                            let k = i * n_inner + j;
+                            let (weight, value) =
+                                (F4::splat(fused.weight[k]), F4::splat(fused.value[k]));
+                            for v in 0..FUSED_VECS {
+                                let w = a[v].mul(group(&mu_hi[1][j], g, v));
+                                let w = if fused.unit_weights { w } else { weight.mul(w) };
+                                sum_w[v] = sum_w[v].add(w);
+                                sum_wz[v] = sum_wz[v].add(w.mul(value));
+                            }
+                        }
+                    }
+                    for v in 0..FUSED_VECS {
+                        out[v] = sum_w[v].zip(sum_wz[v], |sum_w, sum_wz| {
+                            let y = if weighted_sum { sum_wz } else { sum_wz / sum_w };
+                            if sum_w > 0.0 {
+                                y
+                            } else {
+                                f64::NAN
+                            }
+                        });
+                    }
+                }
+                FusedOutput::Point { bmm } => {
+                    let mut acc = [GROUP_ZERO; 4];
+                    for i in 0..n_outer {
+                        let a_lo: Group = core::array::from_fn(|v| group(&mu_lo[0][i], g, v));
+                        let a_hi: Group = core::array::from_fn(|v| group(&mu_hi[0][i], g, v));
+                        for j in 0..n_inner {
+                            let k = i * n_inner + j;
+                            let (weight, m) =
+                                (F4::splat(fused.weight[k]), F4::splat(fused.value[k]));
+                            for v in 0..FUSED_VECS {
+                                // Lower grades are at most the upper ones (`grades` takes
+                                // the minimum) and products of non-negative numbers round
+                                // monotonically, so `ordered_lower` keeps `lo`.
+                                let lo = a_lo[v].mul(group(&mu_lo[1][j], g, v));
+                                let hi = a_hi[v].mul(group(&mu_hi[1][j], g, v));
+                                let (w_lo, w_hi) = if fused.unit_weights {
+                                    (lo, hi)
+                                } else {
+                                    (weight.mul(lo), weight.mul(hi))
+                                };
+                                acc[0][v] = acc[0][v].add(w_lo.mul(m));
+                                acc[1][v] = acc[1][v].add(w_lo);
+                                acc[2][v] = acc[2][v].add(w_hi.mul(m));
+                                acc[3][v] = acc[3][v].add(w_hi);
+                            }
+                        }
+                    }
+                    for v in 0..FUSED_VECS {
+                        let (lo_c, lo_sum, hi_c, hi_sum) =
+                            (acc[0][v].0, acc[1][v].0, acc[2][v].0, acc[3][v].0);
+                        out[v] = F4(core::array::from_fn(|l| {
+                            // `bmm_of` and `nie_tan_of` in reduce/point.rs (the sums are
+                            // finite here).
+                            let value = match bmm {
+                                Some((m, n)) => {
+                                    let upper = hi_c[l] / hi_sum[l];
+                                    let lower = if lo_sum[l] > 0.0 {
+                                        lo_c[l] / lo_sum[l]
+                                    } else {
+                                        upper
+                                    };
+                                    m * lower + n * upper
+                                }
+                                None => (lo_c[l] + hi_c[l]) / (lo_sum[l] + hi_sum[l]),
+                            };
+                            if hi_sum[l] > 0.0 {
+                                value
+                            } else {
+                                f64::NAN
+                            }
+                        }));
+                    }
+                }
+            }
+            for v in 0..FUSED_VECS {
+                let at = g * FUSED_LANES + 4 * v;
+                y[at..at + 4].copy_from_slice(&out[v].0);
+            }
+        }
+        // 5. Policies, as `policies`.
+        let output = &self.outputs[0];
+        let fallback = match output.no_fire {
+            NoFire::MidRange => 0.5 * (output.min + output.max),
+            NoFire::Value(v) => v,
+            _ => f64::NAN,
+        };
+        let (min, max, lock) = (output.min, output.max, output.lock_range);
+        for l in 0..LANES {
+            let v = if y[l].is_nan() { fallback } else { y[l] };
+            let clamped = if v < min {
+                min
+            } else if v > max {
+                max
+            } else {
+                v
+            };
+            let v = if lock { clamped } else { v };
+            y[l] = if refused[l] != 0 { f64::NAN } else { v };
+        }
+        y
+    }
 }

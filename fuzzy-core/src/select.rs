@@ -71,3 +71,47 @@ pub(crate) fn trapezoid_select(a: f64, b: f64, c: f64, d: f64, slopes: Slopes, x
         v
     }
 }
+
+/// True when [`trapezoid_min`] gives `mf.rs`'s unit trapezoid (a triangle when `b == c`):
+/// finite corners with `a < b <= c < d` and finite side widths `b - a`, `d - c`.
+#[must_use]
+pub(crate) fn min_form(a: f64, b: f64, c: f64, d: f64) -> bool {
+    let finite = [a, b, c, d, b - a, d - c].iter().all(|v| v.is_finite());
+    finite && a < b && b <= c && c < d
+}
+
+/// `mf.rs`'s unit trapezoid (a triangle when `b == c`) at a non-NaN `x` as
+/// `max(0, min(rise, 1, fall))`, for shapes where [`min_form`] holds: fewer operations than
+/// [`trapezoid_select`] and no decision per side, with the same bits.
+///
+/// With `rise = (x - a) / (b - a)` and `fall = (d - x) / (d - c)` rounded as in `mf.rs`
+/// (or multiplied by the exact [`Slopes`]): rounding is monotone, so for `x < b`,
+/// `fl(x - a) <= fl(b - a)` gives `rise <= 1` and `fl(d - x) >= fl(d - c)` gives
+/// `fall >= 1`; between `b` and `c` both are at least 1; past `c`, `fall <= 1 <= rise`. So
+/// the minimum is the side `mf.rs` picks (or 1 on the plateau, and at `x == b` where
+/// `rise == 1` exactly). Outside `[a, d]` the minimum is negative (or -0 after underflow,
+/// or -inf at infinite `x`) and the select gives +0, as `mf.rs`; at `x == a` and `x == d`
+/// it is +0. `plateau` is `b < c`: a triangle's sides meet at 1, so its `min(.., 1)` is
+/// skipped.
+#[inline(always)]
+#[must_use]
+pub(crate) fn trapezoid_min(
+    a: f64,
+    d: f64,
+    widths: [f64; 2],
+    slopes: Slopes,
+    plateau: bool,
+    x: f64,
+) -> f64 {
+    let (rise, fall) = match slopes {
+        Some([up, down]) => ((x - a) * up, (d - x) * down),
+        None => ((x - a) / widths[0], (d - x) / widths[1]),
+    };
+    let m = if rise < fall { rise } else { fall };
+    let m = if plateau && m > 1.0 { 1.0 } else { m };
+    if m > 0.0 {
+        m
+    } else {
+        0.0
+    }
+}
