@@ -1354,51 +1354,56 @@ fn exact_search<const LEFT: bool>(
     y
 }
 
-/// Four lanes: the width of a 256-bit register of `f64`. The fused kernel is written in
-/// these, one operation per method on all four lanes, the form the compiler reliably turns
-/// into one vector instruction (loops over a group's lanes came out as a mix of widths).
+/// One quantity over [`FUSED_LANES`] points. The fused kernel's cells are written in
+/// these, one operation per method on all lanes: the form the compiler reliably turns into
+/// full-width vector instructions (loops over a few lanes, or quarter groups, came out as
+/// a mix of widths with shuffles between them).
 #[derive(Clone, Copy, Debug)]
-struct F4([f64; 4]);
+struct Group([f64; FUSED_LANES]);
 
-impl F4 {
-    const ZERO: F4 = F4([0.0; 4]);
+impl Group {
+    const ZERO: Group = Group([0.0; FUSED_LANES]);
 
     #[inline(always)]
-    fn splat(v: f64) -> F4 {
-        F4([v; 4])
+    fn splat(v: f64) -> Group {
+        Group([v; FUSED_LANES])
+    }
+
+    /// Lanes `at..at + FUSED_LANES` of a chunk.
+    #[inline(always)]
+    fn load(lanes: &Lane, at: usize) -> Group {
+        Group(core::array::from_fn(|l| lanes[at + l]))
     }
 
     #[inline(always)]
-    fn zip(self, other: F4, f: impl Fn(f64, f64) -> f64) -> F4 {
+    fn zip(self, other: Group, f: impl Fn(f64, f64) -> f64) -> Group {
         let (a, b) = (self.0, other.0);
-        F4([f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])])
+        Group(core::array::from_fn(|l| f(a[l], b[l])))
     }
 
     #[inline(always)]
-    fn add(self, other: F4) -> F4 {
+    fn add(self, other: Group) -> Group {
         self.zip(other, |a, b| a + b)
     }
 
     #[inline(always)]
-    fn mul(self, other: F4) -> F4 {
+    fn mul(self, other: Group) -> Group {
         self.zip(other, |a, b| a * b)
+    }
+
+    #[inline(always)]
+    fn div(self, other: Group) -> Group {
+        self.zip(other, |a, b| a / b)
     }
 }
 
-/// Registers of four lanes per group of a [`FusedTable`]: two, so that each sum has two
-/// independent dependency chains while the group's quantities fit the register file.
-const FUSED_VECS: usize = 2;
-
-/// Points per group of a [`FusedTable`].
-const FUSED_LANES: usize = 4 * FUSED_VECS;
+/// Points per group of a [`FusedTable`]'s cells: one AVX-512 or two AVX2 registers per
+/// quantity, so that each IT2 sum has independent dependency chains while the group's
+/// sums and grades fit the register file.
+const FUSED_LANES: usize = 8;
 
 /// Most terms per input of a [`FusedTable`].
 const FUSED_TERMS: usize = 8;
-
-/// One quantity over a group's lanes.
-type Group = [F4; FUSED_VECS];
-
-const GROUP_ZERO: Group = [F4::ZERO; FUSED_VECS];
 
 /// A two-input rule table with one output under a lane kernel, evaluated straight from the
 /// input columns into the output column, a group of [`FUSED_LANES`] points at a time:
@@ -1719,99 +1724,87 @@ impl Plan {
         // 3 and 4. Cells in rule order. Grades are finite and non-negative, so an unfired
         // cell adds +0.0 to every sum (which starts at +0.0): the scalar code's skip.
         let [n_outer, n_inner] = fused.n_terms;
-        let group = |lanes: &Lane, g: usize, v: usize| -> F4 {
-            let at = g * FUSED_LANES + 4 * v;
-            F4([lanes[at], lanes[at + 1], lanes[at + 2], lanes[at + 3]])
-        };
         let mut y = ZERO;
-        for g in 0..LANES / FUSED_LANES {
-            let mut out = GROUP_ZERO;
-            match fused.output {
+        for at in (0..LANES).step_by(FUSED_LANES) {
+            let out = match fused.output {
                 FusedOutput::Weighted { weighted_sum } => {
-                    let (mut sum_w, mut sum_wz) = (GROUP_ZERO, GROUP_ZERO);
+                    let (mut sum_w, mut sum_wz) = (Group::ZERO, Group::ZERO);
                     for i in 0..n_outer {
-                        let a: Group = core::array::from_fn(|v| group(&mu_hi[0][i], g, v));
+                        let a = Group::load(&mu_hi[0][i], at);
                         for j in 0..n_inner {
                             let k = i * n_inner + j;
-                            let (weight, value) =
-                                (F4::splat(fused.weight[k]), F4::splat(fused.value[k]));
-                            for v in 0..FUSED_VECS {
-                                let w = a[v].mul(group(&mu_hi[1][j], g, v));
-                                let w = if fused.unit_weights { w } else { weight.mul(w) };
-                                sum_w[v] = sum_w[v].add(w);
-                                sum_wz[v] = sum_wz[v].add(w.mul(value));
-                            }
+                            let w = a.mul(Group::load(&mu_hi[1][j], at));
+                            let w = if fused.unit_weights {
+                                w
+                            } else {
+                                Group::splat(fused.weight[k]).mul(w)
+                            };
+                            sum_w = sum_w.add(w);
+                            sum_wz = sum_wz.add(w.mul(Group::splat(fused.value[k])));
                         }
                     }
-                    for v in 0..FUSED_VECS {
-                        out[v] = sum_w[v].zip(sum_wz[v], |sum_w, sum_wz| {
-                            let y = if weighted_sum { sum_wz } else { sum_wz / sum_w };
-                            if sum_w > 0.0 {
-                                y
-                            } else {
-                                f64::NAN
-                            }
-                        });
+                    // Nothing fired where `sum_w` is 0, and then `sum_wz` is 0 too: the
+                    // average is 0 / 0 = NaN without a select (a select after the
+                    // division let the compiler move the division into a branch per lane).
+                    if weighted_sum {
+                        sum_wz.zip(sum_w, |y, sum_w| if sum_w > 0.0 { y } else { f64::NAN })
+                    } else {
+                        sum_wz.div(sum_w)
                     }
                 }
                 FusedOutput::Point { bmm } => {
-                    let mut acc = [GROUP_ZERO; 4];
+                    let [mut lo_c, mut lo_sum, mut hi_c, mut hi_sum] = [Group::ZERO; 4];
                     for i in 0..n_outer {
-                        let a_lo: Group = core::array::from_fn(|v| group(&mu_lo[0][i], g, v));
-                        let a_hi: Group = core::array::from_fn(|v| group(&mu_hi[0][i], g, v));
+                        let a_lo = Group::load(&mu_lo[0][i], at);
+                        let a_hi = Group::load(&mu_hi[0][i], at);
                         for j in 0..n_inner {
                             let k = i * n_inner + j;
-                            let (weight, m) =
-                                (F4::splat(fused.weight[k]), F4::splat(fused.value[k]));
-                            for v in 0..FUSED_VECS {
-                                // Lower grades are at most the upper ones (`grades` takes
-                                // the minimum) and products of non-negative numbers round
-                                // monotonically, so `ordered_lower` keeps `lo`.
-                                let lo = a_lo[v].mul(group(&mu_lo[1][j], g, v));
-                                let hi = a_hi[v].mul(group(&mu_hi[1][j], g, v));
-                                let (w_lo, w_hi) = if fused.unit_weights {
-                                    (lo, hi)
-                                } else {
-                                    (weight.mul(lo), weight.mul(hi))
-                                };
-                                acc[0][v] = acc[0][v].add(w_lo.mul(m));
-                                acc[1][v] = acc[1][v].add(w_lo);
-                                acc[2][v] = acc[2][v].add(w_hi.mul(m));
-                                acc[3][v] = acc[3][v].add(w_hi);
-                            }
+                            // Lower grades are at most the upper ones (`grades` takes the
+                            // minimum) and products of non-negative numbers round
+                            // monotonically, so `ordered_lower` keeps `lo`.
+                            let lo = a_lo.mul(Group::load(&mu_lo[1][j], at));
+                            let hi = a_hi.mul(Group::load(&mu_hi[1][j], at));
+                            let (w_lo, w_hi) = if fused.unit_weights {
+                                (lo, hi)
+                            } else {
+                                let weight = Group::splat(fused.weight[k]);
+                                (weight.mul(lo), weight.mul(hi))
+                            };
+                            let m = Group::splat(fused.value[k]);
+                            lo_c = lo_c.add(w_lo.mul(m));
+                            lo_sum = lo_sum.add(w_lo);
+                            hi_c = hi_c.add(w_hi.mul(m));
+                            hi_sum = hi_sum.add(w_hi);
                         }
                     }
-                    for v in 0..FUSED_VECS {
-                        let (lo_c, lo_sum, hi_c, hi_sum) =
-                            (acc[0][v].0, acc[1][v].0, acc[2][v].0, acc[3][v].0);
-                        out[v] = F4(core::array::from_fn(|l| {
-                            // `bmm_of` and `nie_tan_of` in reduce/point.rs (the sums are
-                            // finite here).
-                            let value = match bmm {
-                                Some((m, n)) => {
-                                    let upper = hi_c[l] / hi_sum[l];
-                                    let lower = if lo_sum[l] > 0.0 {
-                                        lo_c[l] / lo_sum[l]
+                    // `bmm_of` and `nie_tan_of` in reduce/point.rs. The sums are finite
+                    // and `lo <= hi`, so nothing fired exactly where `hi_sum` is 0, and then
+                    // every sum is 0 and the quotients are 0 / 0 = NaN: no select after
+                    // the divisions (which let the compiler move them into branches).
+                    match bmm {
+                        Some((m, n)) => {
+                            let upper = hi_c.div(hi_sum);
+                            // `lo_c / lo_sum`, or `hi_c / hi_sum` (= `upper`) when no lower
+                            // grade is positive.
+                            let positive: [bool; FUSED_LANES] =
+                                core::array::from_fn(|l| lo_sum.0[l] > 0.0);
+                            let pick = |a: Group, b: Group| {
+                                Group(core::array::from_fn(|l| {
+                                    if positive[l] {
+                                        a.0[l]
                                     } else {
-                                        upper
-                                    };
-                                    m * lower + n * upper
-                                }
-                                None => (lo_c[l] + hi_c[l]) / (lo_sum[l] + hi_sum[l]),
+                                        b.0[l]
+                                    }
+                                }))
                             };
-                            if hi_sum[l] > 0.0 {
-                                value
-                            } else {
-                                f64::NAN
-                            }
-                        }));
+                            let lower = pick(lo_c, hi_c).div(pick(lo_sum, hi_sum));
+                            Group::splat(m).mul(lower).add(Group::splat(n).mul(upper))
+                        }
+                        None => lo_c.add(hi_c).div(lo_sum.add(hi_sum)),
                     }
                 }
-            }
-            for v in 0..FUSED_VECS {
-                let at = g * FUSED_LANES + 4 * v;
-                y[at..at + 4].copy_from_slice(&out[v].0);
-            }
+            };
+            y[at..at + FUSED_LANES].copy_from_slice(&out.0);
         }
         // 5. Policies, as `policies`.
         let output = &self.outputs[0];
