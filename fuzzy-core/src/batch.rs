@@ -1448,6 +1448,9 @@ struct FusedTerm {
     /// The height of a same-shape lower function: `min(lower_height * t, height * t)`;
     /// `None` when the lower function is the upper one.
     lower_height: Option<f64>,
+    /// `0 <= lower_height <= height`: then `lower_height * t <= height * t` for every
+    /// grade `t >= 0` (rounding is monotone), and the minimum is left out.
+    lower_below: bool,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -1510,6 +1513,7 @@ impl FusedTerm {
             shape,
             height,
             lower_height,
+            lower_below: lower_height.is_some_and(|h| (0.0..=height).contains(&h)),
         })
     }
 
@@ -1555,6 +1559,13 @@ impl FusedTerm {
             FusedShape::Trapezoid { a, b, c, d } => trapezoid(x, a, b, c, d, mu_hi),
         }
         match self.lower_height {
+            Some(lower_height) if lower && self.lower_below => {
+                for l in 0..LANES {
+                    let t = mu_hi[l];
+                    mu_lo[l] = lower_height * t;
+                    mu_hi[l] = self.height * t;
+                }
+            }
             Some(lower_height) if lower => {
                 for l in 0..LANES {
                     let t = mu_hi[l];
@@ -1603,6 +1614,7 @@ impl Plan {
             },
             height: 1.0,
             lower_height: None,
+            lower_below: false,
         };
         let mut fused = FusedTable {
             input: [0; 2],
@@ -1634,16 +1646,15 @@ impl Plan {
                 let cell = i * layout.outer_stride + j * layout.inner_stride;
                 let k = i * n_terms[1] + j;
                 fused.weight[k] = *weights.get(cell)?;
-                fused.value[k] = *values.get(cell)?;
+                let value = *values.get(cell)?;
+                if !value.is_finite() {
+                    return None;
+                }
+                fused.value[k] = value;
             }
         }
         fused.unit_weights = fused.weight.iter().all(|&w| w == 1.0);
-        let finite = fused
-            .weight
-            .iter()
-            .chain(&fused.value)
-            .all(|v| v.is_finite());
-        finite.then_some(fused)
+        fused.weight.iter().all(|w| w.is_finite()).then_some(fused)
     }
 
     /// Evaluates a batch with a [`FusedTable`] (columns checked), in chunks of [`LANES`]
@@ -1694,20 +1705,33 @@ impl Plan {
             }
             let plan = &self.inputs[input_idx];
             let (min, max) = (plan.min, plan.max);
-            let error = plan.out_of_range == OutOfRange::Error;
-            let clamp = plan.out_of_range == OutOfRange::Clamp;
-            for l in 0..LANES {
-                let v = x[l];
-                let outside = v < min || v > max;
-                refused[l] |= u64::from(v.is_nan() || (error && outside));
-                let clamped = if v < min {
-                    min
-                } else if v > max {
-                    max
-                } else {
-                    v
-                };
-                x[l] = if clamp { clamped } else { v };
+            // One loop per policy, so that the common one (as is) only looks for NaN.
+            match plan.out_of_range {
+                OutOfRange::AsIs => {
+                    for l in 0..LANES {
+                        refused[l] |= u64::from(x[l].is_nan());
+                    }
+                }
+                OutOfRange::Clamp => {
+                    for l in 0..LANES {
+                        let v = x[l];
+                        refused[l] |= u64::from(v.is_nan());
+                        // f64::clamp for the values that are out of range.
+                        x[l] = if v < min {
+                            min
+                        } else if v > max {
+                            max
+                        } else {
+                            v
+                        };
+                    }
+                }
+                OutOfRange::Error => {
+                    for l in 0..LANES {
+                        let v = x[l];
+                        refused[l] |= u64::from(v.is_nan() || v < min || v > max);
+                    }
+                }
             }
         }
         // 2. Grades. Refused (NaN) lanes compute something harmless, never written out.
@@ -1814,6 +1838,13 @@ impl Plan {
             _ => f64::NAN,
         };
         let (min, max, lock) = (output.min, output.max, output.lock_range);
+        if fallback.is_nan() && !lock {
+            // The defaults: only refused points change.
+            for l in 0..LANES {
+                y[l] = if refused[l] != 0 { f64::NAN } else { y[l] };
+            }
+            return y;
+        }
         for l in 0..LANES {
             let v = if y[l].is_nan() { fallback } else { y[l] };
             let clamped = if v < min {
