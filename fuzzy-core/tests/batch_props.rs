@@ -108,6 +108,157 @@ fn random_term_of(
     }
 }
 
+/// A random two-input rule table of the kind the fused batch kernel takes, and its near
+/// misses: partitions of triangles or trapezoids (neighbours meeting like the paper's, or
+/// narrower, or overlapping three deep), infinite shoulders at the ends, slope widths that
+/// are powers of two or not, heights, same-shape and MATLAB lower functions, constant
+/// conclusions (some exactly 0 or +-1), rule weights, every no-fire and range policy, and
+/// mostly the product `and`.
+fn fused_system(seed: u64) -> Option<System> {
+    let mut rng = Rng(seed);
+    let kind = if rng.chance(0.5) {
+        SystemType::Type1
+    } else {
+        SystemType::Interval2
+    };
+    let mut system = System::new("fused", kind);
+    let mut inputs = Vec::new();
+    for i in 0..2 {
+        let n_terms = 2 + rng.below(6);
+        let mut input = Input::new(format!("x{i}"), -1.0, 1.0).with_out_of_range(rng.pick(&[
+            OutOfRange::AsIs,
+            OutOfRange::AsIs,
+            OutOfRange::Clamp,
+            OutOfRange::Error,
+        ]));
+        let spacing = 2.0 / (n_terms - 1) as f64;
+        let free = rng.range(0.3, 1.2);
+        let reach = spacing * rng.pick(&[1.0, 1.0, 0.5, 0.75, 1.5, free]);
+        let trapezoids = rng.chance(0.3);
+        let shoulders = rng.chance(0.3);
+        let lower = rng.below(4);
+        for t in 0..n_terms {
+            let peak = -1.0 + spacing * t as f64;
+            let top = if trapezoids { 0.25 * reach } else { 0.0 };
+            let (a, d) = (peak - top - reach, peak + top + reach);
+            // Infinite shoulders: `a` or `d` infinite, the corner next to it finite.
+            let a = if shoulders && t == 0 {
+                f64::NEG_INFINITY
+            } else {
+                a
+            };
+            let d = if shoulders && t == n_terms - 1 {
+                f64::INFINITY
+            } else {
+                d
+            };
+            let (b, c) = (peak - top, peak + top);
+            let upper = if trapezoids || shoulders && (t == 0 || t == n_terms - 1) {
+                Mf::trapezoid(a, b, c, d)
+            } else {
+                Mf::triangle(a, b, d)
+            }
+            .ok()?;
+            let upper = if rng.chance(0.2) {
+                upper.with_height(rng.range(0.5, 1.0)).ok()?
+            } else {
+                upper
+            };
+            let height = upper.height();
+            let term = match (kind, lower) {
+                (SystemType::Type1, _) | (_, 0) => IntervalMf::from_type1(upper),
+                (_, 1 | 2) => {
+                    let lower = upper
+                        .clone()
+                        .with_height(height * rng.range(0.1, 1.0))
+                        .ok()?;
+                    IntervalMf::new(upper, lower).ok()?
+                }
+                _ => IntervalMf::scaled(upper, height * rng.range(0.1, 1.0), [0.2, 0.3]).ok()?,
+            };
+            input = input.with_term(format!("t{t}"), term);
+        }
+        inputs.push((system.add_input(input).ok()?, n_terms));
+    }
+    let n_out = 2 + rng.below(4);
+    let mut output = Output::sugeno("y", -1.0, 1.0);
+    for t in 0..n_out {
+        let value = if rng.chance(0.5) {
+            rng.pick(&[-1.0, -0.5, 0.0, 0.5, 1.0, -0.0])
+        } else {
+            rng.range(-1.5, 1.5)
+        };
+        output = output.with_constant(format!("t{t}"), value);
+    }
+    if kind == SystemType::Type1 && rng.chance(0.3) {
+        output.defuzzifier = Defuzzifier::WeightedSum;
+    }
+    output.reducer = match rng.below(5) {
+        0 | 1 => {
+            let m = rng.unit();
+            TypeReducer::Bmm { m, n: 1.0 - m }
+        }
+        2 => TypeReducer::NieTan,
+        3 => TypeReducer::Exact,
+        _ => TypeReducer::KarnikMendel,
+    };
+    output.no_fire = rng.pick(&[
+        NoFire::Nan,
+        NoFire::Nan,
+        NoFire::MidRange,
+        NoFire::Value(0.25),
+        NoFire::Previous,
+        NoFire::Error,
+    ]);
+    output.lock_range = rng.chance(0.3);
+    let y = system.add_output(output).ok()?;
+    let mut block = RuleBlock {
+        and: if rng.chance(0.8) {
+            TNorm::Product
+        } else {
+            rng.pick(&TNorm::ALL)
+        },
+        ..RuleBlock::default()
+    };
+    let outer_first = rng.chance(0.5);
+    let weights = rng.chance(0.3);
+    let (outer, inner) = if outer_first { (0, 1) } else { (1, 0) };
+    for i in 0..inputs[outer].1 {
+        for j in 0..inputs[inner].1 {
+            let (t0, t1) = if outer_first { (i, j) } else { (j, i) };
+            let pairs = [(inputs[0].0, TermId(t0)), (inputs[1].0, TermId(t1))];
+            let then = vec![Consequent::new(y, TermId(rng.below(n_out)))];
+            let mut rule = Rule::new(Antecedent::all_of(&pairs).expect("pairs"), then);
+            if weights && rng.chance(0.5) {
+                rule = rule.with_weight(rng.unit());
+            }
+            block.rules.push(rule);
+        }
+    }
+    system.add_block(block).ok()?;
+    Some(system)
+}
+
+/// Columns over [-1, 1] with the corners of the partitions of [`fused_system`] (multiples
+/// of 1/24 and 1/60 cover every spacing and reach it draws, often exactly), out-of-range
+/// points and NaN.
+fn fused_columns(seed: u64, n: usize) -> Vec<Vec<f64>> {
+    let mut rng = Rng(seed ^ 0x0f0f_0f0f);
+    (0..2)
+        .map(|_| {
+            (0..n)
+                .map(|_| match rng.below(12) {
+                    0 => f64::NAN,
+                    1 => rng.range(-3.0, 3.0),
+                    2 | 3 => -1.0 + rng.below(49) as f64 / 24.0,
+                    4 => -1.0 + rng.below(121) as f64 / 60.0,
+                    _ => rng.range(-1.0, 1.0),
+                })
+                .collect()
+        })
+        .collect()
+}
+
 fn random_antecedent(rng: &mut Rng, inputs: &[(InputId, usize)]) -> Antecedent {
     let leaf = |rng: &mut Rng| {
         let (input, n_terms) = inputs[rng.below(inputs.len())];
@@ -489,6 +640,18 @@ proptest! {
         }
     }
 
+    /// The fused two-input table kernels (and the paths next to them) against scalar
+    /// evaluation, over chunk boundaries.
+    #[test]
+    fn fused_tables_equal_scalar(seed in any::<u64>(), n in 1usize..100) {
+        let Some(system) = fused_system(seed) else { return Ok(()) };
+        let Ok(plan) = system.compile() else { return Ok(()) };
+        let columns = fused_columns(seed, n);
+        let expected = scalar(&plan, &columns, n);
+        let mut scratch = BatchScratch::new(&plan);
+        assert_same(&expected, &batch(&plan, &columns, n, &mut scratch), &columns, "fused")?;
+    }
+
     /// The batched exact reducer against every exact scalar reducer on the IT2 FPD.
     #[test]
     fn batch_exact_agrees_with_every_exact_reducer(e in -1.2f64..1.2, de in -1.2f64..1.2, alpha in 0.05f64..0.95) {
@@ -624,4 +787,21 @@ fn parallel_batches_equal_sequential_ones() {
     plan.par_eval_batch(&inputs, &mut scratch, &mut [&mut out])
         .expect("matching columns");
     assert!(expected[0].iter().zip(&out).all(|(&a, &b)| same(a, b)));
+}
+
+#[test]
+fn fused_systems_are_mostly_rule_tables() {
+    let (mut tables, mut systems) = (0, 0);
+    for seed in 0..200 {
+        let Some(system) = fused_system(seed) else {
+            continue;
+        };
+        let Ok(plan) = system.compile() else { continue };
+        systems += 1;
+        tables += usize::from(plan.is_rule_table());
+    }
+    assert!(
+        systems >= 150 && tables * 10 >= systems * 9,
+        "{tables} tables of {systems} systems"
+    );
 }
