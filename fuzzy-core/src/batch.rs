@@ -35,7 +35,7 @@ use crate::plan::{
     activate, apply_hedge, CosPoints, EvalError, Op, OutputKind, OutputPlan, PairLayout, Plan,
     Scratch,
 };
-use crate::reduce::TypeReducer;
+use crate::reduce::{SortedFirings, TypeReducer};
 use crate::rule::Activation;
 use crate::select::{min_form, slopes, trapezoid_min, trapezoid_select, triangle_select, Slopes};
 use crate::system::{NoFire, OutOfRange, SystemType};
@@ -1428,6 +1428,10 @@ struct FusedTable {
     value: [f64; FUSED_TERMS * FUSED_TERMS],
     /// Every weight is 1 (1 * x = x exactly: the products are skipped).
     unit_weights: bool,
+    /// For [`FusedOutput::Sorted`], indexed as `weight`: each cell's rank in the ascending
+    /// order of left and of right consequent ends, and those ends.
+    rank: [[u32; 2]; FUSED_TERMS * FUSED_TERMS],
+    ends: [[f64; 2]; FUSED_TERMS * FUSED_TERMS],
     output: FusedOutput,
 }
 
@@ -1437,6 +1441,10 @@ enum FusedOutput {
     Weighted { weighted_sum: bool },
     /// IT2 BMM(m, n), or Nie-Tan when `None`.
     Point { bmm: Option<(f64, f64)> },
+    /// IT2 centre of sets under a reducer that needs sorted points (KM, exact, ..) and
+    /// ignores unfired ones: lane by lane, the fired cells sorted as the scalar pair
+    /// kernel sorts them, reduced by the scalar reducer.
+    Sorted { reducer: TypeReducer },
 }
 
 /// One term of a [`FusedTable`]: the unit grade, then the heights.
@@ -1470,6 +1478,14 @@ enum FusedShape {
 }
 
 impl FusedShape {
+    /// The closed interval outside which the grade is 0 (the support).
+    fn positive_on(&self) -> (f64, f64) {
+        match *self {
+            FusedShape::Min { a, d, .. } | FusedShape::Trapezoid { a, d, .. } => (a, d),
+            FusedShape::Triangle { a, c, .. } => (a, c),
+        }
+    }
+
     /// The unit grade of a triangle (`b == c`, `triangle` true) or trapezoid.
     fn new(a: f64, b: f64, c: f64, d: f64, triangle: bool) -> FusedShape {
         let slopes = slopes(b - a, d - c);
@@ -1589,11 +1605,50 @@ impl FusedTerm {
 }
 
 impl Plan {
+    /// The [`FusedOutput::Sorted`] of an IT2 rule table whose scalar pair kernel reduces
+    /// the sorted fired cells (see `pair_cos` in plan/table/pair.rs), when the rest of a
+    /// [`FusedTable`] applies: the conditions of [`Plan::table_kernel`] but the reducer.
+    fn sorted_output(&self, scratch: &BatchScratch) -> Option<FusedOutput> {
+        let table = self.table.as_ref()?;
+        let and = self.blocks.first()?.and;
+        if !scratch.finite_grades
+            || self.outputs.len() != 1
+            || and != TNorm::Product
+            || self.kind != SystemType::Interval2
+            || !table.has_pair_kernel()
+        {
+            return None;
+        }
+        let OutputKind::Sugeno {
+            reducer,
+            cos: Some(cos),
+            grouping: None,
+            ..
+        } = &self.outputs[0].kind
+        else {
+            return None;
+        };
+        let one_point_per_rule = cos.rule.len() == self.rules.len()
+            && cos.left_rule.len() == self.rules.len()
+            && cos.right_rule.len() == self.rules.len()
+            && cos.rule.iter().enumerate().all(|(k, &r)| r as usize == k);
+        let finite = cos.left_c.iter().chain(&cos.right_c).all(|c| c.is_finite());
+        (one_point_per_rule && finite && reducer.ignores_unfired())
+            .then_some(FusedOutput::Sorted { reducer: *reducer })
+    }
+
     /// The [`FusedTable`] of a plan whose [`TableKernel`] applies, when its pieces have
     /// fused forms (see there).
     fn fused_table(&self, scratch: &BatchScratch) -> Option<FusedTable> {
-        let kernel = scratch.table?;
-        let (TableKernel::Weighted { layout, .. } | TableKernel::Point { layout, .. }) = kernel;
+        let table = self.table.as_ref()?;
+        let (layout, output_kind) = match scratch.table {
+            Some(TableKernel::Weighted {
+                layout,
+                weighted_sum,
+            }) => (layout, FusedOutput::Weighted { weighted_sum }),
+            Some(TableKernel::Point { layout, bmm }) => (layout, FusedOutput::Point { bmm }),
+            None => (table.pair_layout()?, self.sorted_output(scratch)?),
+        };
         let output = &self.outputs[0];
         if matches!(output.no_fire, NoFire::Previous | NoFire::Error)
             || layout.outer_terms > FUSED_TERMS
@@ -1601,7 +1656,6 @@ impl Plan {
         {
             return None;
         }
-        let table = self.table.as_ref()?;
         let weights = table.weights();
         // Load position of the outer and inner axes.
         let position = if layout.outer_first { [0, 1] } else { [1, 0] };
@@ -1623,12 +1677,9 @@ impl Plan {
             weight: [1.0; FUSED_TERMS * FUSED_TERMS],
             value: [0.0; FUSED_TERMS * FUSED_TERMS],
             unit_weights: true,
-            output: match kernel {
-                TableKernel::Weighted { weighted_sum, .. } => {
-                    FusedOutput::Weighted { weighted_sum }
-                }
-                TableKernel::Point { bmm, .. } => FusedOutput::Point { bmm },
-            },
+            rank: [[0; 2]; FUSED_TERMS * FUSED_TERMS],
+            ends: [[0.0; 2]; FUSED_TERMS * FUSED_TERMS],
+            output: output_kind,
         };
         for axis in 0..2 {
             let first_slot = layout.slot[position[axis]];
@@ -1637,10 +1688,42 @@ impl Plan {
                 fused.term[axis][term] = FusedTerm::of(scratch.membership[first_slot + term])?;
             }
         }
-        let values: &[f64] = match kernel {
-            TableKernel::Weighted { .. } => table.fused_weighted()?.0,
-            TableKernel::Point { .. } => cos_of(output).mid.get(layout.first_rule..)?,
+        let values: &[f64] = match output_kind {
+            FusedOutput::Weighted { .. } => table.fused_weighted()?.0,
+            FusedOutput::Point { .. } | FusedOutput::Sorted { .. } => {
+                cos_of(output).mid.get(layout.first_rule..)?
+            }
         };
+        if let FusedOutput::Sorted { .. } = output_kind {
+            // Ranks by rule (from the first), from the sorted orders.
+            let cos = cos_of(output);
+            let mut rank_of = [[u32::MAX; 2]; FUSED_TERMS * FUSED_TERMS];
+            let mut end_of = [[0.0; 2]; FUSED_TERMS * FUSED_TERMS];
+            for (side, (rules, ends)) in [
+                (&cos.left_rule, &cos.left_c),
+                (&cos.right_rule, &cos.right_c),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                for (rank, (&rule, &end)) in rules.iter().zip(ends.iter()).enumerate() {
+                    let at = (rule as usize).checked_sub(layout.first_rule)?;
+                    *rank_of.get_mut(at)?.get_mut(side)? = rank as u32;
+                    end_of[at][side] = end;
+                }
+            }
+            for i in 0..n_terms[0] {
+                for j in 0..n_terms[1] {
+                    let cell = i * layout.outer_stride + j * layout.inner_stride;
+                    let k = i * n_terms[1] + j;
+                    fused.rank[k] = *rank_of.get(cell)?;
+                    fused.ends[k] = end_of[cell];
+                    if fused.rank[k].contains(&u32::MAX) {
+                        return None;
+                    }
+                }
+            }
+        }
         for i in 0..n_terms[0] {
             for j in 0..n_terms[1] {
                 let cell = i * layout.outer_stride + j * layout.inner_stride;
@@ -1654,7 +1737,8 @@ impl Plan {
             }
         }
         fused.unit_weights = fused.weight.iter().all(|&w| w == 1.0);
-        fused.weight.iter().all(|w| w.is_finite()).then_some(fused)
+        let fits = !matches!(output_kind, FusedOutput::Sorted { .. }) || fused.few_cells();
+        (fits && fused.weight.iter().all(|w| w.is_finite())).then_some(fused)
     }
 
     /// Evaluates a batch with a [`FusedTable`] (columns checked), in chunks of [`LANES`]
@@ -1688,7 +1772,7 @@ impl Plan {
         mu_hi: &mut [[Lane; FUSED_TERMS]; 2],
     ) -> Lane {
         debug_assert!((1..=LANES).contains(&len));
-        let it2 = matches!(fused.output, FusedOutput::Point { .. });
+        let it2 = !matches!(fused.output, FusedOutput::Weighted { .. });
         // 1. Inputs, as in `chunk`.
         let mut refused = [0u64; LANES];
         let mut x = [ZERO; 2];
@@ -1744,6 +1828,10 @@ impl Plan {
                     &mut mu_hi[axis][term],
                 );
             }
+        }
+        if let FusedOutput::Sorted { reducer } = fused.output {
+            let y = fused.sorted_lanes(reducer, mu_lo, mu_hi, &refused, len);
+            return self.fused_policies(y, &refused);
         }
         // 3 and 4. Cells in rule order. Grades are finite and non-negative, so an unfired
         // cell adds +0.0 to every sum (which starts at +0.0): the scalar code's skip.
@@ -1827,10 +1915,17 @@ impl Plan {
                         None => lo_c.add(hi_c).div(lo_sum.add(hi_sum)),
                     }
                 }
+                // Reduced above.
+                FusedOutput::Sorted { .. } => Group::ZERO,
             };
             y[at..at + FUSED_LANES].copy_from_slice(&out.0);
         }
-        // 5. Policies, as `policies`.
+        self.fused_policies(y, &refused)
+    }
+
+    /// Stage 5 of a [`FusedTable`] chunk: the output policies, as `policies`.
+    #[inline(always)]
+    fn fused_policies(&self, mut y: Lane, refused: &[u64; LANES]) -> Lane {
         let output = &self.outputs[0];
         let fallback = match output.no_fire {
             NoFire::MidRange => 0.5 * (output.min + output.max),
@@ -1856,6 +1951,135 @@ impl Plan {
             };
             let v = if lock { clamped } else { v };
             y[l] = if refused[l] != 0 { f64::NAN } else { v };
+        }
+        y
+    }
+}
+
+impl FusedTable {
+    /// Most cells [`FusedTable::sorted_lanes`] keeps per point, as `pair_cos` (whose plans
+    /// with more take another path; such tables get no [`FusedOutput::Sorted`]).
+    const MAX_CELLS: usize = 16;
+
+    /// True when no point has more than [`FusedTable::MAX_CELLS`] cells with positive
+    /// grades: the most terms of an axis whose grades can be positive at one point
+    /// (intervals sorted by start: the most that reach past a start), multiplied.
+    fn few_cells(&self) -> bool {
+        let deepest = |axis: usize| {
+            let terms = &self.term[axis][..self.n_terms[axis]];
+            (0..terms.len())
+                .map(|t| {
+                    let (start, _) = terms[t].shape.positive_on();
+                    terms[..=t]
+                        .iter()
+                        .filter(|s| s.shape.positive_on().1 >= start)
+                        .count()
+                })
+                .max()
+                .unwrap_or(0)
+        };
+        deepest(0) * deepest(1) <= Self::MAX_CELLS
+    }
+
+    /// [`FusedOutput::Sorted`] over the first `len` lanes of a chunk, point by point, as
+    /// `pair_cos` in plan/table/pair.rs: the cells whose upper strength is not 0 (in rule
+    /// order; every other cell has a zero grade), the unsorted reduction when the reducer
+    /// has one, else the points sorted by rank at both ends and the sorted reduction.
+    /// Refused lanes are left NaN (the policies overwrite them).
+    fn sorted_lanes(
+        &self,
+        reducer: TypeReducer,
+        mu_lo: &[[Lane; FUSED_TERMS]; 2],
+        mu_hi: &[[Lane; FUSED_TERMS]; 2],
+        refused: &[u64; LANES],
+        len: usize,
+    ) -> Lane {
+        const MAX: usize = FusedTable::MAX_CELLS;
+        let mut y = [f64::NAN; LANES];
+        let [n_outer, n_inner] = self.n_terms;
+        for l in 0..len {
+            if refused[l] != 0 {
+                continue;
+            }
+            // Each axis's run of terms with a positive upper grade.
+            let run = |axis: usize, n: usize| {
+                let mut first = n;
+                let mut last = 0;
+                for t in 0..n {
+                    if mu_hi[axis][t][l] > 0.0 {
+                        first = first.min(t);
+                        last = t + 1;
+                    }
+                }
+                first..last.max(first)
+            };
+            let mut cells = [0usize; MAX];
+            let (mut w_lo, mut w_hi) = ([0.0; MAX], [0.0; MAX]);
+            let mut n = 0;
+            let mut fired = false;
+            for i in run(0, n_outer) {
+                for j in run(1, n_inner) {
+                    let k = i * n_inner + j;
+                    let (lo, hi) = (
+                        mu_lo[0][i][l] * mu_lo[1][j][l],
+                        mu_hi[0][i][l] * mu_hi[1][j][l],
+                    );
+                    let weight = self.weight[k];
+                    let hi_w = weight * hi;
+                    // `few_cells` keeps `n` below MAX; the check only guards the arrays.
+                    if hi_w != 0.0 && n < MAX {
+                        cells[n] = k;
+                        // `ordered_lower` in plan.rs.
+                        w_lo[n] = weight * if lo > hi { hi } else { lo };
+                        w_hi[n] = hi_w;
+                        fired |= hi_w > 0.0;
+                        n += 1;
+                    }
+                }
+            }
+            if !fired {
+                continue;
+            }
+            let (mut c_lo, mut c_hi) = ([0.0; MAX], [0.0; MAX]);
+            for m in 0..n {
+                [c_lo[m], c_hi[m]] = self.ends[cells[m]];
+            }
+            if let Some(reduced) =
+                reducer.reduce_unsorted(&c_lo[..n], &c_hi[..n], &w_lo[..n], &w_hi[..n])
+            {
+                y[l] = reduced.y;
+                continue;
+            }
+            // Both sorted orders: insertion sort of the few cells by rank.
+            let mut sorted = [[0.0; MAX]; 6];
+            for side in 0..2 {
+                let mut order = [0usize; MAX];
+                let key = |m: usize| self.rank[cells[m]][side];
+                for m in 0..n {
+                    let mut at = m;
+                    while at > 0 && key(order[at - 1]) > key(m) {
+                        order[at] = order[at - 1];
+                        at -= 1;
+                    }
+                    order[at] = m;
+                }
+                for (at, &m) in order[..n].iter().enumerate() {
+                    sorted[3 * side][at] = self.ends[cells[m]][side];
+                    sorted[3 * side + 1][at] = w_lo[m];
+                    sorted[3 * side + 2][at] = w_hi[m];
+                }
+            }
+            let [left_c, left_lo, left_hi, right_c, right_lo, right_hi] = &sorted;
+            y[l] = reducer
+                .reduce(&SortedFirings {
+                    left_c: &left_c[..n],
+                    left_lo: &left_lo[..n],
+                    left_hi: &left_hi[..n],
+                    right_c: &right_c[..n],
+                    right_lo: &right_lo[..n],
+                    right_hi: &right_hi[..n],
+                })
+                .y;
         }
         y
     }
