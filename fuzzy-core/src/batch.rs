@@ -21,6 +21,15 @@
 //! Rule blocks with an activation method other than [`Activation::General`] are activated
 //! lane by lane by the scalar code between stages 3 and 4.
 //!
+//! Two-input rule tables with one Sugeno output (the paper's FPD, most controllers) skip
+//! the stages' scratch arrays: a fused table kernel goes from the input columns to the
+//! output column in chunks, with each chunk's grades on the stack and every cell's sums in
+//! registers over groups of 8 points (type-1 weighted averages, IT2 BMM and Nie-Tan), or,
+//! for the reducers that sort (KM, exact, ..), the few fired cells of each point sorted as
+//! the scalar pair kernel sorts them and reduced by the scalar reducer. Triangles and
+//! trapezoids with finite corners are graded in the min form of `select.rs`'s
+//! `trapezoid_min`: fewer operations than the select form, the same bits.
+//!
 //! With the `parallel` feature, [`Plan::par_eval_batch`] splits large batches over rayon's
 //! threads.
 
