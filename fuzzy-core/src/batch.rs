@@ -1759,10 +1759,19 @@ impl Plan {
         // Written before read: each chunk grades the terms its cells load.
         let mut mu_lo = [[ZERO; FUSED_TERMS]; 2];
         let mut mu_hi = [[ZERO; FUSED_TERMS]; 2];
+        // Sorted points for the exact reducer (see `exact_lanes`), written before read.
+        let mut points = [[[ZERO; FusedTable::MAX_CELLS]; 3]; 2];
         let mut start = 0;
         while start < n {
             let len = LANES.min(n - start);
-            let y = self.fused_chunk(fused, inputs, start, len, &mut mu_lo, &mut mu_hi);
+            let y = self.fused_chunk(
+                fused,
+                inputs,
+                start,
+                len,
+                [&mut mu_lo, &mut mu_hi],
+                &mut points,
+            );
             output[start..start + len].copy_from_slice(&y[..len]);
             start += len;
         }
@@ -1777,8 +1786,8 @@ impl Plan {
         inputs: &[&[f64]],
         start: usize,
         len: usize,
-        mu_lo: &mut [[Lane; FUSED_TERMS]; 2],
-        mu_hi: &mut [[Lane; FUSED_TERMS]; 2],
+        [mu_lo, mu_hi]: [&mut [[Lane; FUSED_TERMS]; 2]; 2],
+        points: &mut SortedPoints,
     ) -> Lane {
         debug_assert!((1..=LANES).contains(&len));
         let it2 = !matches!(fused.output, FusedOutput::Weighted { .. });
@@ -1839,7 +1848,7 @@ impl Plan {
             }
         }
         if let FusedOutput::Sorted { reducer } = fused.output {
-            let y = fused.sorted_lanes(reducer, mu_lo, mu_hi, &refused, len);
+            let y = fused.sorted_lanes(reducer, mu_lo, mu_hi, &refused, len, points);
             return self.fused_policies(y, &refused);
         }
         // 3 and 4. Cells in rule order. Grades are finite and non-negative, so an unfired
@@ -1990,10 +1999,84 @@ impl FusedTable {
         deepest(0) * deepest(1) <= Self::MAX_CELLS
     }
 
+    /// The fired cells of lane `l` (the grades of a chunk), as `pair_cos` in
+    /// plan/table/pair.rs keeps them: those whose upper strength is not 0, in rule order
+    /// (every other cell has a zero grade). Returns their number and whether one fired;
+    /// `cells`, `w_lo` and `w_hi` hold them.
+    #[inline(always)]
+    fn lane_cells(
+        &self,
+        mu_lo: &[[Lane; FUSED_TERMS]; 2],
+        mu_hi: &[[Lane; FUSED_TERMS]; 2],
+        l: usize,
+        cells: &mut [usize; FusedTable::MAX_CELLS],
+        w_lo: &mut [f64; FusedTable::MAX_CELLS],
+        w_hi: &mut [f64; FusedTable::MAX_CELLS],
+    ) -> (usize, bool) {
+        let [n_outer, n_inner] = self.n_terms;
+        // Each axis's run of terms with a positive upper grade.
+        let run = |axis: usize, n: usize| {
+            let mut first = n;
+            let mut last = 0;
+            for t in 0..n {
+                if mu_hi[axis][t][l] > 0.0 {
+                    first = first.min(t);
+                    last = t + 1;
+                }
+            }
+            first..last.max(first)
+        };
+        let mut n = 0;
+        let mut fired = false;
+        for i in run(0, n_outer) {
+            for j in run(1, n_inner) {
+                let k = i * n_inner + j;
+                let (lo, hi) = (
+                    mu_lo[0][i][l] * mu_lo[1][j][l],
+                    mu_hi[0][i][l] * mu_hi[1][j][l],
+                );
+                let weight = self.weight[k];
+                let hi_w = weight * hi;
+                // `few_cells` keeps `n` below MAX_CELLS; the check only guards the arrays.
+                if hi_w != 0.0 && n < FusedTable::MAX_CELLS {
+                    cells[n] = k;
+                    // `ordered_lower` in plan.rs.
+                    w_lo[n] = weight * if lo > hi { hi } else { lo };
+                    w_hi[n] = hi_w;
+                    fired |= hi_w > 0.0;
+                    n += 1;
+                }
+            }
+        }
+        (n, fired)
+    }
+
+    /// The order of the first `n` cells by rank at one end (`side` 0 left, 1 right), as
+    /// `pair_cos` sorts them (insertion sort of the few cells).
+    #[inline(always)]
+    fn rank_order(
+        &self,
+        side: usize,
+        n: usize,
+        cells: &[usize; FusedTable::MAX_CELLS],
+    ) -> [usize; FusedTable::MAX_CELLS] {
+        let mut order = [0usize; FusedTable::MAX_CELLS];
+        let key = |m: usize| self.rank[cells[m]][side];
+        for m in 0..n {
+            let mut at = m;
+            while at > 0 && key(order[at - 1]) > key(m) {
+                order[at] = order[at - 1];
+                at -= 1;
+            }
+            order[at] = m;
+        }
+        order
+    }
+
     /// [`FusedOutput::Sorted`] over the first `len` lanes of a chunk, point by point, as
-    /// `pair_cos` in plan/table/pair.rs: the cells whose upper strength is not 0 (in rule
-    /// order; every other cell has a zero grade), the unsorted reduction when the reducer
-    /// has one, else the points sorted by rank at both ends and the sorted reduction.
+    /// `pair_cos`: the fired cells ([`FusedTable::lane_cells`]), the unsorted reduction
+    /// when the reducer has one, else the points sorted by rank at both ends and the sorted
+    /// reduction. The exact reducer is vectorized instead ([`FusedTable::exact_lanes`]).
     /// Refused lanes are left NaN (the policies overwrite them).
     fn sorted_lanes(
         &self,
@@ -2002,50 +2085,20 @@ impl FusedTable {
         mu_hi: &[[Lane; FUSED_TERMS]; 2],
         refused: &[u64; LANES],
         len: usize,
+        points: &mut SortedPoints,
     ) -> Lane {
         const MAX: usize = FusedTable::MAX_CELLS;
+        if reducer == TypeReducer::Exact {
+            return self.exact_lanes(mu_lo, mu_hi, refused, len, points);
+        }
         let mut y = [f64::NAN; LANES];
-        let [n_outer, n_inner] = self.n_terms;
         for l in 0..len {
             if refused[l] != 0 {
                 continue;
             }
-            // Each axis's run of terms with a positive upper grade.
-            let run = |axis: usize, n: usize| {
-                let mut first = n;
-                let mut last = 0;
-                for t in 0..n {
-                    if mu_hi[axis][t][l] > 0.0 {
-                        first = first.min(t);
-                        last = t + 1;
-                    }
-                }
-                first..last.max(first)
-            };
             let mut cells = [0usize; MAX];
             let (mut w_lo, mut w_hi) = ([0.0; MAX], [0.0; MAX]);
-            let mut n = 0;
-            let mut fired = false;
-            for i in run(0, n_outer) {
-                for j in run(1, n_inner) {
-                    let k = i * n_inner + j;
-                    let (lo, hi) = (
-                        mu_lo[0][i][l] * mu_lo[1][j][l],
-                        mu_hi[0][i][l] * mu_hi[1][j][l],
-                    );
-                    let weight = self.weight[k];
-                    let hi_w = weight * hi;
-                    // `few_cells` keeps `n` below MAX; the check only guards the arrays.
-                    if hi_w != 0.0 && n < MAX {
-                        cells[n] = k;
-                        // `ordered_lower` in plan.rs.
-                        w_lo[n] = weight * if lo > hi { hi } else { lo };
-                        w_hi[n] = hi_w;
-                        fired |= hi_w > 0.0;
-                        n += 1;
-                    }
-                }
-            }
+            let (n, fired) = self.lane_cells(mu_lo, mu_hi, l, &mut cells, &mut w_lo, &mut w_hi);
             if !fired {
                 continue;
             }
@@ -2059,26 +2112,16 @@ impl FusedTable {
                 y[l] = reduced.y;
                 continue;
             }
-            // Both sorted orders: insertion sort of the few cells by rank.
-            let mut sorted = [[0.0; MAX]; 6];
-            for side in 0..2 {
-                let mut order = [0usize; MAX];
-                let key = |m: usize| self.rank[cells[m]][side];
-                for m in 0..n {
-                    let mut at = m;
-                    while at > 0 && key(order[at - 1]) > key(m) {
-                        order[at] = order[at - 1];
-                        at -= 1;
-                    }
-                    order[at] = m;
-                }
+            let mut sorted = [[[0.0; MAX]; 3]; 2];
+            for (side, [c, lo, hi]) in sorted.iter_mut().enumerate() {
+                let order = self.rank_order(side, n, &cells);
                 for (at, &m) in order[..n].iter().enumerate() {
-                    sorted[3 * side][at] = self.ends[cells[m]][side];
-                    sorted[3 * side + 1][at] = w_lo[m];
-                    sorted[3 * side + 2][at] = w_hi[m];
+                    c[at] = self.ends[cells[m]][side];
+                    lo[at] = w_lo[m];
+                    hi[at] = w_hi[m];
                 }
             }
-            let [left_c, left_lo, left_hi, right_c, right_lo, right_hi] = &sorted;
+            let [[left_c, left_lo, left_hi], [right_c, right_lo, right_hi]] = &sorted;
             y[l] = reducer
                 .reduce(&SortedFirings {
                     left_c: &left_c[..n],
@@ -2092,4 +2135,133 @@ impl FusedTable {
         }
         y
     }
+
+    /// [`TypeReducer::Exact`] over a chunk: each lane's fired cells sorted at both ends
+    /// (as [`FusedTable::sorted_lanes`]), laid out by step and lane, then `exact_left` and
+    /// `exact_right` of reduce/exact.rs over lanes (the arithmetic of [`exact_search`]).
+    /// Lanes with fewer cells are padded with zero points at the high end, which change
+    /// no sum and repeat the previous candidate, which never wins (ties do not replace).
+    fn exact_lanes(
+        &self,
+        mu_lo: &[[Lane; FUSED_TERMS]; 2],
+        mu_hi: &[[Lane; FUSED_TERMS]; 2],
+        refused: &[u64; LANES],
+        len: usize,
+        points: &mut SortedPoints,
+    ) -> Lane {
+        const MAX: usize = FusedTable::MAX_CELLS;
+        let mut n_lane = [0usize; LANES];
+        let mut steps = 0;
+        for l in 0..len {
+            if refused[l] != 0 {
+                continue;
+            }
+            let mut cells = [0usize; MAX];
+            let (mut w_lo, mut w_hi) = ([0.0; MAX], [0.0; MAX]);
+            let (n, _) = self.lane_cells(mu_lo, mu_hi, l, &mut cells, &mut w_lo, &mut w_hi);
+            for (side, points) in points.iter_mut().enumerate() {
+                let order = self.rank_order(side, n, &cells);
+                let [c, lo, hi] = points;
+                for (step, &m) in order[..n].iter().enumerate() {
+                    c[step][l] = self.ends[cells[m]][side];
+                    lo[step][l] = w_lo[m];
+                    hi[step][l] = w_hi[m];
+                }
+            }
+            n_lane[l] = n;
+            steps = steps.max(n);
+        }
+        // Zero points up to `steps` (lanes past `len` and refused ones have none: they
+        // come out NaN, as nothing fired).
+        for l in 0..LANES {
+            for step in n_lane[l]..steps {
+                for side in points.iter_mut() {
+                    for q in side.iter_mut() {
+                        q[step][l] = 0.0;
+                    }
+                }
+            }
+        }
+        let y_l = exact_end::<true>(&points[0], steps);
+        let y_r = exact_end::<false>(&points[1], steps);
+        let mut y = ZERO;
+        for l in 0..LANES {
+            let valid = !y_l[l].is_nan() && !y_r[l].is_nan();
+            y[l] = if valid {
+                0.5 * (y_l[l] + y_r[l])
+            } else {
+                f64::NAN
+            };
+        }
+        y
+    }
+}
+
+/// Each lane's sorted points, indexed by end (left, right), `(c, lo, hi)` and step.
+type SortedPoints = [[[Lane; FusedTable::MAX_CELLS]; 3]; 2];
+
+/// `exact_left` (`LEFT`) or `exact_right` of reduce/exact.rs over lanes whose sorted points
+/// are `points` = `(c, lo, hi)` by step, `steps` of them: [`exact_search`] with the points
+/// taken per lane instead of per rule.
+fn exact_end<const LEFT: bool>(points: &[[Lane; FusedTable::MAX_CELLS]; 3], steps: usize) -> Lane {
+    let [c, lo, hi] = points;
+    let (mut num, mut den) = (ZERO, ZERO);
+    for step in 0..steps {
+        for l in 0..LANES {
+            num[l] += lo[step][l] * c[step][l];
+            den[l] += lo[step][l];
+        }
+    }
+    let mut best = ZERO;
+    let mut found = [0u64; LANES];
+    for l in 0..LANES {
+        let v = num[l] / den[l];
+        let valid = !v.is_nan();
+        let none = if LEFT {
+            f64::INFINITY
+        } else {
+            f64::NEG_INFINITY
+        };
+        best[l] = if valid { v } else { none };
+        found[l] = u64::from(valid);
+    }
+    // Left: steps 0..n; right: n - 1 down to 1, then 0 for the all-upper sums.
+    let visits = if LEFT { steps } else { steps.saturating_sub(1) };
+    for visit in 0..visits {
+        let i = if LEFT { visit } else { steps - 1 - visit };
+        for l in 0..LANES {
+            let d = hi[i][l] - lo[i][l];
+            num[l] += d * c[i][l];
+            den[l] += d;
+            let v = num[l] / den[l];
+            let better = if LEFT { v < best[l] } else { v > best[l] };
+            best[l] = if better { v } else { best[l] };
+            found[l] |= u64::from(better);
+        }
+    }
+    if !LEFT && steps > 0 {
+        for l in 0..LANES {
+            let d = hi[0][l] - lo[0][l];
+            num[l] += d * c[0][l];
+            den[l] += d;
+            let v = num[l] / den[l];
+            let better = v > best[l];
+            best[l] = if better { v } else { best[l] };
+            found[l] |= u64::from(better);
+        }
+    }
+    let mut y = ZERO;
+    for l in 0..LANES {
+        let valid = den[l] > 0.0 && !num[l].is_nan();
+        let v = if found[l] != 0 {
+            best[l]
+        } else if LEFT {
+            f64::NAN
+        } else {
+            // exact_right's "upper grades everywhere".
+            num[l] / den[l]
+        };
+        y[l] = if valid { v } else { f64::NAN };
+    }
+    y
 }
