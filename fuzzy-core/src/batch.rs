@@ -2004,32 +2004,23 @@ impl FusedTable {
     /// (every other cell has a zero grade). Returns their number and whether one fired;
     /// `cells`, `w_lo` and `w_hi` hold them.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn lane_cells(
         &self,
         mu_lo: &[[Lane; FUSED_TERMS]; 2],
         mu_hi: &[[Lane; FUSED_TERMS]; 2],
+        runs: &[[[u64; LANES]; 2]; 2],
         l: usize,
         cells: &mut [usize; FusedTable::MAX_CELLS],
         w_lo: &mut [f64; FusedTable::MAX_CELLS],
         w_hi: &mut [f64; FusedTable::MAX_CELLS],
     ) -> (usize, bool) {
-        let [n_outer, n_inner] = self.n_terms;
-        // Each axis's run of terms with a positive upper grade.
-        let run = |axis: usize, n: usize| {
-            let mut first = n;
-            let mut last = 0;
-            for t in 0..n {
-                if mu_hi[axis][t][l] > 0.0 {
-                    first = first.min(t);
-                    last = t + 1;
-                }
-            }
-            first..last.max(first)
-        };
+        let n_inner = self.n_terms[1];
+        let run = |axis: usize| runs[axis][0][l] as usize..runs[axis][1][l] as usize;
         let mut n = 0;
         let mut fired = false;
-        for i in run(0, n_outer) {
-            for j in run(1, n_inner) {
+        for i in run(0) {
+            for j in run(1) {
                 let k = i * n_inner + j;
                 let (lo, hi) = (
                     mu_lo[0][i][l] * mu_lo[1][j][l],
@@ -2052,7 +2043,8 @@ impl FusedTable {
     }
 
     /// The order of the first `n` cells by rank at one end (`side` 0 left, 1 right), as
-    /// `pair_cos` sorts them (insertion sort of the few cells).
+    /// `pair_cos` sorts them (insertion sort of the few cells; counting each cell's place
+    /// without branches measured slower).
     #[inline(always)]
     fn rank_order(
         &self,
@@ -2071,6 +2063,30 @@ impl FusedTable {
             order[at] = m;
         }
         order
+    }
+
+    /// Each axis's run of terms with a positive upper grade, `[first, end)` per lane
+    /// (empty where none is), computed over the chunk with selects.
+    #[inline(always)]
+    fn runs(&self, mu_hi: &[[Lane; FUSED_TERMS]; 2]) -> [[[u64; LANES]; 2]; 2] {
+        let mut runs = [[[0u64; LANES]; 2]; 2];
+        for (axis, [first, end]) in runs.iter_mut().enumerate() {
+            let n = self.n_terms[axis] as u64;
+            *first = [n; LANES];
+            for t in 0..self.n_terms[axis] {
+                let grades = &mu_hi[axis][t];
+                for l in 0..LANES {
+                    let positive = grades[l] > 0.0;
+                    let (t, past) = (t as u64, t as u64 + 1);
+                    first[l] = first[l].min(if positive { t } else { n });
+                    end[l] = end[l].max(if positive { past } else { 0 });
+                }
+            }
+            for l in 0..LANES {
+                end[l] = end[l].max(first[l]);
+            }
+        }
+        runs
     }
 
     /// [`FusedOutput::Sorted`] over the first `len` lanes of a chunk, point by point, as
@@ -2092,13 +2108,15 @@ impl FusedTable {
             return self.exact_lanes(mu_lo, mu_hi, refused, len, points);
         }
         let mut y = [f64::NAN; LANES];
+        let runs = self.runs(mu_hi);
         for l in 0..len {
             if refused[l] != 0 {
                 continue;
             }
             let mut cells = [0usize; MAX];
             let (mut w_lo, mut w_hi) = ([0.0; MAX], [0.0; MAX]);
-            let (n, fired) = self.lane_cells(mu_lo, mu_hi, l, &mut cells, &mut w_lo, &mut w_hi);
+            let (n, fired) =
+                self.lane_cells(mu_lo, mu_hi, &runs, l, &mut cells, &mut w_lo, &mut w_hi);
             if !fired {
                 continue;
             }
@@ -2152,13 +2170,14 @@ impl FusedTable {
         const MAX: usize = FusedTable::MAX_CELLS;
         let mut n_lane = [0usize; LANES];
         let mut steps = 0;
+        let runs = self.runs(mu_hi);
         for l in 0..len {
             if refused[l] != 0 {
                 continue;
             }
             let mut cells = [0usize; MAX];
             let (mut w_lo, mut w_hi) = ([0.0; MAX], [0.0; MAX]);
-            let (n, _) = self.lane_cells(mu_lo, mu_hi, l, &mut cells, &mut w_lo, &mut w_hi);
+            let (n, _) = self.lane_cells(mu_lo, mu_hi, &runs, l, &mut cells, &mut w_lo, &mut w_hi);
             for (side, points) in points.iter_mut().enumerate() {
                 let order = self.rank_order(side, n, &cells);
                 let [c, lo, hi] = points;
