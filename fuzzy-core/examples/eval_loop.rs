@@ -2,8 +2,10 @@
 //! workload for profilers (`perf record`, `valgrind --tool=callgrind`, whose instruction
 //! counts do not depend on machine load).
 //!
-//! `cargo run --release -p fuzzy-core --example eval_loop -- [t1|it2] [REDUCER] [N]`
-//! with REDUCER one of exact, km, ekm, eiasc, bmm (IT2 only).
+//! `cargo run --release -p fuzzy-core --example eval_loop -- [t1|it2|tipper|tipper-dense] [REDUCER]
+//! [N]` with REDUCER one of exact, km, ekm, eiasc, bmm (IT2 only); `tipper` is fuzzylite's
+//! hybrid tipper (a Mamdani and a Takagi-Sugeno output) on points of `[0, 10]^2`, and
+//! `tipper-dense` the same with sparse activation off.
 
 #[path = "../tests/common_systems.rs"]
 mod common_systems;
@@ -25,9 +27,17 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(1_000_000);
     let alpha = (kind == "it2").then_some(0.3);
-    let plan = common_systems::fpd(alpha, reducer)
-        .compile()
-        .expect("the FPD compiles");
+    let tipper = kind.starts_with("tipper");
+    let system = if tipper {
+        common_systems::fuzzylite_hybrid_tipper()
+    } else {
+        common_systems::fpd(alpha, reducer)
+    };
+    let mut plan = system.compile().expect("the system compiles");
+    if kind == "tipper-dense" {
+        plan.set_sparse(false);
+    }
+    let n_outputs = plan.n_outputs();
     let mut scratch = fuzzy_core::Scratch::new(&plan);
     // A small LCG: the same points on every run, no dependency.
     let mut state = 0x2545_f491_4f6c_dd1du64;
@@ -37,13 +47,17 @@ fn main() {
             .wrapping_add(1_442_695_040_888_963_407);
         (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
     };
-    let points: Vec<[f64; 2]> = (0..n).map(|_| [next(), next()]).collect();
-    let mut out = [0.0];
+    // The FPD's inputs are in [-1, 1], the tipper's in [0, 10].
+    let (scale, offset) = if tipper { (5.0, 5.0) } else { (1.0, 0.0) };
+    let points: Vec<[f64; 2]> = (0..n)
+        .map(|_| [scale * next() + offset, scale * next() + offset])
+        .collect();
+    let mut out = vec![0.0; n_outputs];
     let mut sum = 0.0;
     let start = std::time::Instant::now();
     for p in &points {
         plan.eval(p, &mut scratch, &mut out);
-        sum += out[0];
+        sum += out.iter().sum::<f64>();
     }
     let ns = start.elapsed().as_secs_f64() * 1e9 / n as f64;
     println!("{kind} {reducer:?}: {ns:.1} ns per evaluation (checksum {sum})");
@@ -51,17 +65,21 @@ fn main() {
         .map(|i| points.iter().map(|p| p[i]).collect())
         .collect();
     let inputs: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
-    let mut column = vec![0.0; n];
+    let mut columns_out = vec![vec![0.0; n]; n_outputs];
     let mut batch = fuzzy_core::batch::BatchScratch::new(&plan);
     let mut best = f64::INFINITY;
     for _ in 0..5 {
+        let mut outs: Vec<&mut [f64]> = columns_out.iter_mut().map(Vec::as_mut_slice).collect();
         let start = std::time::Instant::now();
-        plan.eval_batch(&inputs, &mut batch, &mut [column.as_mut_slice()])
+        plan.eval_batch(&inputs, &mut batch, &mut outs)
             .expect("columns of equal length");
         best = best.min(start.elapsed().as_secs_f64() * 1e9 / n as f64);
     }
-    let sum: f64 = column.iter().sum();
+    let sum: f64 = columns_out.iter().flatten().sum();
     println!("{kind} {reducer:?} batch: {best:.2} ns per point, best of 5 (checksum {sum})");
+    if tipper {
+        return;
+    }
     let start = std::time::Instant::now();
     let mut sum = 0.0;
     for p in &points {

@@ -218,7 +218,7 @@ pub fn centroid_trapezoid(xs: &[f64], mu: &[f64]) -> f64 {
 
 /// Lanes of the centroid sums: independent partial sums, so that the additions pipeline
 /// (one running sum waits about 4 cycles per sample) and vectorize.
-const SUM_LANES: usize = 8;
+pub(crate) const SUM_LANES: usize = 8;
 
 /// `(sum x mu, sum mu)` in [`SUM_LANES`] partial sums, combined pairwise.
 #[inline]

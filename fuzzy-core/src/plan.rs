@@ -230,6 +230,9 @@ pub(crate) enum OutputKind {
         /// Range of the grid in `Plan::grids`.
         grid: Range<u32>,
         reducer: TypeReducer,
+        /// True when every sampled set of the output's links is finite (no NaN, no
+        /// infinity): max-min and max-product aggregation then skip the NaN rules.
+        finite_sets: bool,
     },
     Sugeno {
         weighted_sum: bool,
@@ -412,12 +415,17 @@ impl Plan {
     /// point. Other rules are fired at every point. The results are the dense path's, bit
     /// for bit: unfired terms and rules are exactly 0 either way, and sums over rules run
     /// in rule order. Turning it off is for comparisons and benchmarks.
+    ///
+    /// Plans where it cannot pay are compiled without it (it then stays off): unless the
+    /// rules are one table ([`Plan::is_rule_table`]), the conjunctive rules it could skip
+    /// must be expected to skip about 8 rules at a point, which systems of a few rules, or
+    /// of `or` rules, are not.
     pub fn set_sparse(&mut self, on: bool) {
         self.sparse_on = on;
     }
 
-    /// True when [`Plan::eval`] uses sparse activation: it is on and some input has terms
-    /// of bounded support (see [`Plan::set_sparse`]).
+    /// True when [`Plan::eval`] uses sparse activation: it is on, some input has terms of
+    /// bounded support, and it pays (see [`Plan::set_sparse`]).
     #[must_use]
     pub fn is_sparse(&self) -> bool {
         self.sparse_on && self.sparse.is_some()

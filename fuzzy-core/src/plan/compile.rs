@@ -163,12 +163,23 @@ impl Compiler {
                         (0..integration.resolution()).map(|i| integration.sample(min, max, i)),
                     );
                     max_points = max_points.max(integration.resolution());
+                    let n = integration.resolution();
+                    let finite_sets = self.links[links.start as usize..links.end as usize]
+                        .iter()
+                        .all(|link| {
+                            let set = link.set as usize..link.set as usize + n;
+                            self.set_lo[set.clone()]
+                                .iter()
+                                .chain(&self.set_hi[set])
+                                .all(|g| g.is_finite())
+                        });
                     OutputKind::Mamdani {
                         defuzzifier: output.defuzzifier,
                         points: integration.points(),
                         aggregation: output.aggregation.unwrap_or(SNorm::Maximum),
                         grid: start..self.grids.len() as u32,
                         reducer: output.reducer,
+                        finite_sets,
                     }
                 }
                 OutputMethod::Sugeno => {
@@ -324,6 +335,15 @@ impl Compiler {
             max_exact_vertices,
         };
         plan.table = super::table::Table::detect(&plan);
+        // Rule tables always keep their tables (their kernels are fired through them).
+        if plan.table.is_none()
+            && plan
+                .sparse
+                .as_ref()
+                .is_some_and(|sparse| !sparse.pays(&plan.inputs, &plan.input_terms))
+        {
+            plan.sparse = None;
+        }
         Ok(plan)
     }
 

@@ -35,6 +35,10 @@ impl Plan {
 
     /// Computes the firing strengths of a block's rules, then applies its activation.
     pub(super) fn fire_block(&self, block: &BlockPlan, scratch: &mut Scratch) {
+        if self.kind == SystemType::Type1 {
+            self.fire_block_type1(block, scratch);
+            return;
+        }
         for rule_idx in block.rules.clone() {
             let rule = &self.rules[rule_idx as usize];
             let grade = self.rule_grade(rule, block, scratch);
@@ -43,6 +47,61 @@ impl Plan {
         }
         let range = block.rules.start as usize..block.rules.end as usize;
         activate(block.activation, range, scratch);
+    }
+
+    /// [`Plan::fire_block`] of a type-1 plan. Its grades are points (`mu_lo == mu_hi`), on
+    /// which the interval computation repeats each operation on two equal operands: the
+    /// upper grades alone give both ends, bit for bit (and `ordered_lower` keeps them).
+    fn fire_block_type1(&self, block: &BlockPlan, scratch: &mut Scratch) {
+        for rule_idx in block.rules.start as usize..block.rules.end as usize {
+            let rule = &self.rules[rule_idx];
+            let w = rule.weight * self.rule_grade_type1(rule, block, scratch);
+            scratch.w_lo[rule_idx] = w;
+            scratch.w_hi[rule_idx] = w;
+        }
+        if !matches!(block.activation, Activation::General) {
+            let range = block.rules.start as usize..block.rules.end as usize;
+            activate(block.activation, range, scratch);
+        }
+    }
+
+    /// [`Plan::rule_grade`] on the upper grades only (type-1 plans).
+    #[inline]
+    fn rule_grade_type1(&self, rule: &RulePlan, block: &BlockPlan, scratch: &mut Scratch) -> f64 {
+        let mu = &scratch.mu_hi;
+        if rule.chain {
+            let slots = &self.rule_slots[rule.slots.start as usize..rule.slots.end as usize];
+            let Some((&first, rest)) = slots.split_first() else {
+                unreachable!("a chain loads at least one slot")
+            };
+            return rest.iter().fold(mu[first as usize], |g, &slot| {
+                block.and.apply(g, mu[slot as usize])
+            });
+        }
+        let program = &self.ops[rule.ops.start as usize..rule.ops.end as usize];
+        let stack = &mut scratch.stack_hi;
+        let mut top = 0usize;
+        for &op in program {
+            match op {
+                Op::Load(slot) => {
+                    stack[top] = mu[slot as usize];
+                    top += 1;
+                }
+                // On a point, `apply_hedge` applies the hedge to both (equal) ends.
+                Op::Hedge(hedge) => stack[top - 1] = hedge.apply(stack[top - 1]),
+                Op::Not => stack[top - 1] = 1.0 - stack[top - 1],
+                Op::And => {
+                    top -= 1;
+                    stack[top - 1] = block.and.apply(stack[top - 1], stack[top]);
+                }
+                Op::Or => {
+                    top -= 1;
+                    stack[top - 1] = block.or.apply(stack[top - 1], stack[top]);
+                }
+            }
+        }
+        debug_assert_eq!(top, 1, "a compiled antecedent leaves one value");
+        stack[0]
     }
 
     /// Runs an antecedent program on interval grades (type-1 grades are degenerate

@@ -29,15 +29,46 @@ impl Plan {
                 aggregation,
                 grid,
                 reducer,
+                finite_sets,
             } => {
                 let xs = &self.grids[grid.start as usize..grid.end as usize];
                 let n = xs.len();
+                // A type-1 centroid sums over the samples, in `defuzz::SUM_LANES` running
+                // sums by sample index modulo the lanes. Samples no fired set reaches hold the
+                // identity 0 and add exact zeros to those sums (a running sum starts at +0
+                // and never becomes -0), so only the window from the first whole lane block
+                // holding a fired sample to the last fired sample is filled and summed.
+                // Other defuzzifiers and the type reducers read every sample.
+                let window = self.kind == SystemType::Type1
+                    && *defuzzifier == Defuzzifier::Centroid
+                    && *points != SamplePoints::Trapezoid;
+                let mut fired = false;
+                let (mut lo, mut hi) = (n, 0);
+                for link in links {
+                    if scratch.w_hi[link.rule as usize] > 0.0 {
+                        fired = true;
+                        if link.span.0 < link.span.1 {
+                            lo = lo.min(link.span.0 as usize);
+                            hi = hi.max(link.span.1 as usize);
+                        }
+                    }
+                }
+                if !fired {
+                    return nan_reduced();
+                }
+                let (lo, hi) = if !window {
+                    (0, n)
+                } else if lo < hi {
+                    (lo / defuzz::SUM_LANES * defuzz::SUM_LANES, hi)
+                } else {
+                    (0, 0)
+                };
                 let (agg_lo, agg_hi) = (&mut scratch.agg_lo[..n], &mut scratch.agg_hi[..n]);
-                agg_hi.fill(aggregation.identity());
+                agg_hi[lo..hi].fill(aggregation.identity());
                 if self.kind == SystemType::Interval2 {
                     agg_lo.fill(aggregation.identity());
                 }
-                let mut fired = false;
+                let max_finite = *finite_sets && *aggregation == SNorm::Maximum;
                 for link in links {
                     let (w_lo, w_hi) = (
                         scratch.w_lo[link.rule as usize],
@@ -47,11 +78,19 @@ impl Plan {
                     if !(w_hi > 0.0) {
                         continue;
                     }
-                    fired = true;
                     // Only the samples where the set is not 0: elsewhere I(w, 0) = 0 and
                     // S(agg, 0) = agg for every norm.
                     let (first, end) = (link.span.0 as usize, link.span.1 as usize);
                     let set = link.set as usize + first..link.set as usize + end;
+                    if max_finite && w_hi.is_finite() && self.kind == SystemType::Type1 {
+                        aggregate_max_finite(
+                            link.implication,
+                            w_hi,
+                            &self.set_hi[set],
+                            &mut agg_hi[first..end],
+                        );
+                        continue;
+                    }
                     aggregate(
                         *aggregation,
                         link.implication,
@@ -69,13 +108,13 @@ impl Plan {
                         );
                     }
                 }
-                if !fired {
-                    return nan_reduced();
-                }
                 match self.kind {
-                    SystemType::Type1 => {
-                        point_reduced(defuzz::defuzzify(*defuzzifier, *points, xs, agg_hi))
-                    }
+                    SystemType::Type1 => point_reduced(defuzz::defuzzify(
+                        *defuzzifier,
+                        *points,
+                        &xs[lo..hi],
+                        &agg_hi[lo..hi],
+                    )),
                     SystemType::Interval2 => reducer.reduce(&SortedFirings {
                         left_c: xs,
                         left_lo: agg_lo,
@@ -358,6 +397,29 @@ impl Plan {
         } else {
             w
         }
+    }
+}
+
+/// [`aggregate`] for max aggregation with min or product implication (others go to
+/// `aggregate`) when `w` and `set` are finite: then no operand is NaN, and the NaN rules
+/// are left out (the selects are `aggregate`'s, so the results are its bits).
+#[inline]
+fn aggregate_max_finite(implication: TNorm, w: f64, set: &[f64], agg: &mut [f64]) {
+    debug_assert!(w.is_finite() && set.iter().all(|s| s.is_finite()));
+    match implication {
+        TNorm::Minimum => {
+            for (a, &s) in agg.iter_mut().zip(set) {
+                let m = if w < s { w } else { s };
+                *a = if *a > m { *a } else { m };
+            }
+        }
+        TNorm::Product => {
+            for (a, &s) in agg.iter_mut().zip(set) {
+                let m = w * s;
+                *a = if *a > m { *a } else { m };
+            }
+        }
+        _ => aggregate(SNorm::Maximum, implication, w, set, agg),
     }
 }
 

@@ -208,6 +208,53 @@ impl Plan {
     }
 }
 
+/// Expected number of grid rules sparse activation skips at a point before it is used:
+/// below it, the bookkeeping (clearing, searching the supports, walking the grids, sorting
+/// the fired rules) costs more than firing every rule, as in fuzzylite's hybrid tipper
+/// (four rules in four one-rule grids per block; 5300 instructions an evaluation sparse,
+/// 4000 dense, measured with callgrind).
+const MIN_SKIPPED_RULES: f64 = 8.0;
+
+impl Sparse {
+    /// True when sparse activation is expected to skip at least [`MIN_SKIPPED_RULES`] rules
+    /// at a point drawn uniformly from the input ranges. A grid's rule fires only where
+    /// each of its inputs has its term active; that is estimated as the fraction of the
+    /// input's terms active at an average point (the total support length within the range
+    /// over the range and the number of terms), as if the inputs' terms were independent.
+    pub(super) fn pays(&self, inputs: &[InputPlan], input_terms: &[IntervalMf]) -> bool {
+        let active_fraction = |input_idx: u32| -> f64 {
+            let input = &inputs[input_idx as usize];
+            let terms = &input_terms[input.slots.start as usize..input.slots.end as usize];
+            let width = input.max - input.min;
+            if !(width > 0.0) || !width.is_finite() || terms.is_empty() {
+                return 1.0;
+            }
+            let covered: f64 = terms
+                .iter()
+                .map(|mf| {
+                    let (lo, hi) = mf.support();
+                    (hi.min(input.max) - lo.max(input.min)).max(0.0)
+                })
+                .sum();
+            let fraction = covered / width / terms.len() as f64;
+            if fraction.is_nan() {
+                1.0
+            } else {
+                fraction.min(1.0)
+            }
+        };
+        let skipped: f64 = self
+            .grids
+            .iter()
+            .map(|grid| {
+                let fired: f64 = grid.inputs.iter().map(|&i| active_fraction(i)).product();
+                grid.rules.len() as f64 * (1.0 - fired)
+            })
+            .sum();
+        skipped >= MIN_SKIPPED_RULES
+    }
+}
+
 /// The sparse activation tables of a plan, or `None` when no input has a term of bounded
 /// support or no conjunctive rule uses one.
 pub(super) fn sparse_tables(
