@@ -228,12 +228,18 @@ fn centroid_sums(xs: &[f64], mu: &[f64]) -> (f64, f64) {
     let mut area = [0.0; SUM_LANES];
     let mut moment = [0.0; SUM_LANES];
     let chunks = n / SUM_LANES * SUM_LANES;
+    // Two passes, not one: in one, the compiler packs each lane's area and moment into a
+    // register (one sample per instruction) instead of packing lanes.
+    for m in mu[..chunks].chunks_exact(SUM_LANES) {
+        for l in 0..SUM_LANES {
+            area[l] += m[l];
+        }
+    }
     for (x, m) in xs[..chunks]
         .chunks_exact(SUM_LANES)
         .zip(mu[..chunks].chunks_exact(SUM_LANES))
     {
         for l in 0..SUM_LANES {
-            area[l] += m[l];
             moment[l] += x[l] * m[l];
         }
     }

@@ -14,6 +14,7 @@
 
 mod compile;
 mod fire;
+mod grade;
 mod infer;
 mod scratch;
 mod sparse;
@@ -47,6 +48,8 @@ pub struct Plan {
     pub(crate) inputs: Vec<InputPlan>,
     /// Indexed by slot (input terms flattened, input by input).
     pub(crate) input_terms: Vec<IntervalMf>,
+    /// Indexed by slot: how [`Plan::grade`] evaluates the term.
+    pub(crate) slot_grades: Vec<grade::SlotGrade>,
     /// Postfix programs of all rules, concatenated.
     pub(crate) ops: Vec<Op>,
     /// Indexed by rule (all blocks, in order).
@@ -128,6 +131,8 @@ pub(crate) struct RulePlan {
     /// The slots the program loads, in program order, in `Plan::rule_slots` (empty unless
     /// `and_only`).
     pub(crate) slots: Range<u32>,
+    /// The two slots of the program `Load a, Load b, Or`: the grade is `S(mu[a], mu[b])`.
+    pub(crate) or_pair: Option<(u32, u32)>,
 }
 
 /// The centre-of-sets points of an IT2 Sugeno output with constant consequents and no
@@ -577,16 +582,5 @@ impl Plan {
         }
         scratch.previous[output_idx] = y;
         outputs[output_idx] = y;
-    }
-
-    /// The grade of the term in `slot` at `x` (type-1 systems evaluate the upper function
-    /// only).
-    #[inline]
-    pub(crate) fn grade(&self, slot: usize, x: f64) -> Interval {
-        let mf = &self.input_terms[slot];
-        match self.kind {
-            SystemType::Type1 => Interval::point(mf.eval_upper(x)),
-            SystemType::Interval2 => mf.eval(x),
-        }
     }
 }

@@ -77,6 +77,10 @@ impl Compiler {
                         _ => None,
                     }));
                 }
+                let or_pair = match *program {
+                    [Op::Load(a), Op::Load(b), Op::Or] => Some((a, b)),
+                    _ => None,
+                };
                 rules.push(RulePlan {
                     ops: start..self.ops.len() as u32,
                     weight: rule.weight,
@@ -84,6 +88,7 @@ impl Compiler {
                     and_only,
                     chain,
                     slots: slots_start..rule_slots.len() as u32,
+                    or_pair,
                 });
             }
             blocks.push(BlockPlan {
@@ -315,6 +320,7 @@ impl Compiler {
             kind: system.kind(),
             nan_input: system.nan_input,
             inputs,
+            slot_grades: super::grade::slot_grades(system.kind(), &input_terms),
             input_terms,
             ops: self.ops,
             rules,

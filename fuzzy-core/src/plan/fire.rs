@@ -78,6 +78,9 @@ impl Plan {
                 block.and.apply(g, mu[slot as usize])
             });
         }
+        if let Some((a, b)) = rule.or_pair {
+            return block.or.apply(mu[a as usize], mu[b as usize]);
+        }
         let program = &self.ops[rule.ops.start as usize..rule.ops.end as usize];
         let stack = &mut scratch.stack_hi;
         let mut top = 0usize;
