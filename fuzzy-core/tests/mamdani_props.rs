@@ -178,7 +178,7 @@ fn reference(system: &System, output_idx: usize, firing: &[f64]) -> f64 {
                         consequent.hedges.iter().rev().fold(g, |g, h| h.apply(g))
                     })
                     .collect();
-                if !(w > 0.0) {
+                if w.is_nan() || w <= 0.0 {
                     continue;
                 }
                 fired = true;
