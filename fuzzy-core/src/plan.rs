@@ -178,6 +178,10 @@ pub(crate) struct Link {
     /// Range in `Plan::link_hedges` of the hedges on this link's strength (Sugeno and
     /// Tsukamoto; empty for Mamdani links, whose hedges are sampled into the set).
     pub(crate) hedges: (u32, u32),
+    /// Index in `Plan::links` of the first link of the same output concluding the same
+    /// term with the same hedges and implication, so the same sampled set (itself when it
+    /// is the first; Mamdani only).
+    pub(crate) same_set: u32,
 }
 
 impl Link {
@@ -235,9 +239,10 @@ pub(crate) enum OutputKind {
         /// Range of the grid in `Plan::grids`.
         grid: Range<u32>,
         reducer: TypeReducer,
-        /// True when every sampled set of the output's links is finite (no NaN, no
-        /// infinity): max-min and max-product aggregation then skip the NaN rules.
-        finite_sets: bool,
+        /// True when every sampled grade of the output's links is finite and not negative:
+        /// max-min and max-product aggregation then skip the NaN rules and merge the links
+        /// of one set (see `Link::same_set`).
+        unit_sets: bool,
     },
     Sugeno {
         weighted_sum: bool,

@@ -110,6 +110,8 @@ impl Compiler {
             let first_link = self.links.len() as u32;
             let method = output.method()?;
             let mut rule_idx = 0u32;
+            // (term, hedges, implication) of each distinct conclusion, with its first link.
+            let mut conclusions: Vec<(usize, &[Hedge], TNorm, u32)> = Vec::new();
             for block in system.blocks() {
                 for rule in &block.rules {
                     for consequent in rule.consequents.iter().filter(|c| c.output.0 == output_idx) {
@@ -124,6 +126,16 @@ impl Compiler {
                         if method != OutputMethod::Mamdani {
                             self.link_hedges.extend_from_slice(&consequent.hedges);
                         }
+                        let link_idx = self.links.len() as u32;
+                        let key = (consequent.term.0, &consequent.hedges[..], block.implication);
+                        let same_set = match conclusions.iter().find(|c| (c.0, c.1, c.2) == key) {
+                            Some(c) if method == OutputMethod::Mamdani => c.3,
+                            Some(_) => link_idx,
+                            None => {
+                                conclusions.push((key.0, key.1, key.2, link_idx));
+                                link_idx
+                            }
+                        };
                         self.links.push(Link {
                             rule: rule_idx,
                             term: consequent.term.0 as u32,
@@ -131,6 +143,7 @@ impl Compiler {
                             set,
                             span,
                             hedges: (hedges_start, self.link_hedges.len() as u32),
+                            same_set,
                         });
                     }
                     rule_idx += 1;
@@ -169,14 +182,14 @@ impl Compiler {
                     );
                     max_points = max_points.max(integration.resolution());
                     let n = integration.resolution();
-                    let finite_sets = self.links[links.start as usize..links.end as usize]
+                    let unit_sets = self.links[links.start as usize..links.end as usize]
                         .iter()
                         .all(|link| {
                             let set = link.set as usize..link.set as usize + n;
                             self.set_lo[set.clone()]
                                 .iter()
                                 .chain(&self.set_hi[set])
-                                .all(|g| g.is_finite())
+                                .all(|g| g.is_finite() && *g >= 0.0)
                         });
                     OutputKind::Mamdani {
                         defuzzifier: output.defuzzifier,
@@ -184,7 +197,7 @@ impl Compiler {
                         aggregation: output.aggregation.unwrap_or(SNorm::Maximum),
                         grid: start..self.grids.len() as u32,
                         reducer: output.reducer,
-                        finite_sets,
+                        unit_sets,
                     }
                 }
                 OutputMethod::Sugeno => {

@@ -29,7 +29,7 @@ impl Plan {
                 aggregation,
                 grid,
                 reducer,
-                finite_sets,
+                unit_sets,
             } => {
                 let xs = &self.grids[grid.start as usize..grid.end as usize];
                 let n = xs.len();
@@ -42,14 +42,39 @@ impl Plan {
                 let window = self.kind == SystemType::Type1
                     && *defuzzifier == Defuzzifier::Centroid
                     && *points != SamplePoints::Trapezoid;
+                // Type-1 max aggregation over sets in [0, inf): the links of one set under
+                // min or product implication merge into its first link with the largest
+                // strength. The max of I(w_k, s) over k is I(max w_k, s) (min and max
+                // select operands; the rounding of w * s is monotonic in w for s >= 0), so
+                // the grades are the same values (a zero may take the other sign, which no
+                // defuzzifier sees). Links under other implications keep their own.
+                let merge =
+                    self.kind == SystemType::Type1 && *unit_sets && *aggregation == SNorm::Maximum;
+                let first_link = output.links.start;
+                let merged = &mut scratch.merged[..links.len()];
+                if merge {
+                    merged.fill(0.0);
+                }
                 let mut fired = false;
+                let mut finite = true;
                 let (mut lo, mut hi) = (n, 0);
-                for link in links {
-                    if scratch.w_hi[link.rule as usize] > 0.0 {
+                for (link_idx, link) in links.iter().enumerate() {
+                    let w = scratch.w_hi[link.rule as usize];
+                    if w > 0.0 {
                         fired = true;
+                        finite &= w.is_finite();
                         if link.span.0 < link.span.1 {
                             lo = lo.min(link.span.0 as usize);
                             hi = hi.max(link.span.1 as usize);
+                        }
+                        if merge {
+                            let into = if mergeable(link.implication) {
+                                (link.same_set - first_link) as usize
+                            } else {
+                                link_idx
+                            };
+                            let m = &mut merged[into];
+                            *m = if *m > w { *m } else { w };
                         }
                     }
                 }
@@ -68,8 +93,31 @@ impl Plan {
                 if self.kind == SystemType::Interval2 {
                     agg_lo.fill(aggregation.identity());
                 }
-                let max_finite = *finite_sets && *aggregation == SNorm::Maximum;
-                for link in links {
+                if merge && finite {
+                    for (link, &w) in links.iter().zip(merged.iter()) {
+                        if w > 0.0 {
+                            let (first, end) = (link.span.0 as usize, link.span.1 as usize);
+                            let set = link.set as usize + first..link.set as usize + end;
+                            if mergeable(link.implication) {
+                                aggregate_max_finite(
+                                    link.implication,
+                                    w,
+                                    &self.set_hi[set],
+                                    &mut agg_hi[first..end],
+                                );
+                            } else {
+                                aggregate(
+                                    SNorm::Maximum,
+                                    link.implication,
+                                    w,
+                                    &self.set_hi[set],
+                                    &mut agg_hi[first..end],
+                                );
+                            }
+                        }
+                    }
+                }
+                for link in links.iter().filter(|_| !(merge && finite)) {
                     let (w_lo, w_hi) = (
                         scratch.w_lo[link.rule as usize],
                         scratch.w_hi[link.rule as usize],
@@ -82,15 +130,6 @@ impl Plan {
                     // S(agg, 0) = agg for every norm.
                     let (first, end) = (link.span.0 as usize, link.span.1 as usize);
                     let set = link.set as usize + first..link.set as usize + end;
-                    if max_finite && w_hi.is_finite() && self.kind == SystemType::Type1 {
-                        aggregate_max_finite(
-                            link.implication,
-                            w_hi,
-                            &self.set_hi[set],
-                            &mut agg_hi[first..end],
-                        );
-                        continue;
-                    }
                     aggregate(
                         *aggregation,
                         link.implication,
@@ -400,9 +439,15 @@ impl Plan {
     }
 }
 
+/// True for the implications whose links of one set merge (see `Link::same_set`).
+#[inline]
+fn mergeable(implication: TNorm) -> bool {
+    matches!(implication, TNorm::Minimum | TNorm::Product)
+}
+
 /// [`aggregate`] for max aggregation with min or product implication (others go to
 /// `aggregate`) when `w` and `set` are finite: then no operand is NaN, and the NaN rules
-/// are left out (the selects are `aggregate`'s, so the results are its bits).
+/// are left out (the selects are `aggregate`'s, so the results are its values).
 #[inline]
 fn aggregate_max_finite(implication: TNorm, w: f64, set: &[f64], agg: &mut [f64]) {
     debug_assert!(w.is_finite() && set.iter().all(|s| s.is_finite()));

@@ -53,6 +53,9 @@ pub struct Scratch {
     pub(crate) odometer: Vec<u32>,
     /// Stack of formula consequents.
     pub(crate) formula_stack: Vec<f64>,
+    /// Indexed by link of one output: the strengths of the links sharing its set (see
+    /// `Link::same_set`), merged into the first.
+    pub(crate) merged: Vec<f64>,
 }
 
 impl Scratch {
@@ -104,6 +107,14 @@ impl Scratch {
             odometer: vec![0; plan.inputs.len()],
             recording: false,
             formula_stack: vec![0.0; plan.max_formula_stack.max(1)],
+            merged: vec![
+                0.0;
+                plan.outputs
+                    .iter()
+                    .map(|output| output.links.len())
+                    .max()
+                    .unwrap_or(0)
+            ],
         }
     }
 
