@@ -280,6 +280,22 @@ impl Consequent {
     /// are read by formulas only, on `stack`.
     #[inline]
     fn value(&self, x: &[f64], outputs: &[f64], degree: f64, stack: &mut [f64]) -> Interval {
+        if let Consequent::Constant(c) = self {
+            return *c;
+        }
+        self.value_of_function(x, outputs, degree, stack)
+    }
+
+    /// [`Consequent::value`] of the input-dependent consequents, out of line so that the
+    /// constant case inlines.
+    #[inline(never)]
+    fn value_of_function(
+        &self,
+        x: &[f64],
+        outputs: &[f64],
+        degree: f64,
+        stack: &mut [f64],
+    ) -> Interval {
         match self {
             Consequent::Constant(c) => *c,
             Consequent::Linear(linear) => Interval::point(linear.eval(x)),
@@ -571,7 +587,7 @@ impl Plan {
 
     /// Writes an output from its reduction: the no-fire policy, the range lock, and
     /// `previous`; the first refusal goes to `result`.
-    #[inline]
+    #[inline(always)]
     fn publish(
         &self,
         output_idx: usize,

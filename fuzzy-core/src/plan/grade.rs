@@ -63,35 +63,32 @@ pub(super) fn slot_grades(kind: SystemType, input_terms: &[IntervalMf]) -> Vec<S
 impl Plan {
     /// The grade of the term in `slot` at `x` (type-1 systems evaluate the upper function
     /// only, as `height * shape`, which is [`crate::Mf::eval`]).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn grade(&self, slot: usize, x: f64) -> Interval {
         let mf = &self.input_terms[slot];
-        match (self.kind, self.slot_grades[slot]) {
-            (SystemType::Interval2, _) => mf.eval(x),
-            // The selects assume a number (NaN inputs take `eval_shape`'s NaN rule).
-            (_, _) if x.is_nan() => Interval::point(mf.eval_upper(x)),
-            (
-                _,
-                SlotGrade::Triangle {
-                    a,
-                    b,
-                    c,
-                    height,
-                    slopes,
-                },
-            ) => Interval::point(height * triangle_select(a, b, c, slopes, x)),
-            (
-                _,
-                SlotGrade::Trapezoid {
-                    a,
-                    b,
-                    c,
-                    d,
-                    height,
-                    slopes,
-                },
-            ) => Interval::point(height * trapezoid_select(a, b, c, d, slopes, x)),
-            (_, SlotGrade::General) => Interval::point(mf.eval_upper(x)),
+        if self.kind == SystemType::Interval2 {
+            return mf.eval(x);
         }
+        // The selects assume a number (NaN takes `eval_shape`'s NaN rule).
+        let g = match &self.slot_grades[slot] {
+            _ if x.is_nan() => mf.eval_upper(x),
+            &SlotGrade::Triangle {
+                a,
+                b,
+                c,
+                height,
+                slopes,
+            } => height * triangle_select(a, b, c, slopes, x),
+            &SlotGrade::Trapezoid {
+                a,
+                b,
+                c,
+                d,
+                height,
+                slopes,
+            } => height * trapezoid_select(a, b, c, d, slopes, x),
+            SlotGrade::General => mf.eval_upper(x),
+        };
+        Interval::point(g)
     }
 }
