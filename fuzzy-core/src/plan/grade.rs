@@ -63,7 +63,7 @@ pub(super) fn slot_grades(kind: SystemType, input_terms: &[IntervalMf]) -> Vec<S
 impl Plan {
     /// The grade of the term in `slot` at `x` (type-1 systems evaluate the upper function
     /// only, as `height * shape`, which is [`crate::Mf::eval`]).
-    #[inline(always)]
+    #[inline]
     pub(crate) fn grade(&self, slot: usize, x: f64) -> Interval {
         let mf = &self.input_terms[slot];
         if self.kind == SystemType::Interval2 {
