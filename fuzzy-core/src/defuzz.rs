@@ -218,7 +218,7 @@ pub fn centroid_trapezoid(xs: &[f64], mu: &[f64]) -> f64 {
 
 /// Lanes of the centroid sums: independent partial sums, so that the additions pipeline
 /// (one running sum waits about 4 cycles per sample) and vectorize.
-const SUM_LANES: usize = 8;
+pub(crate) const SUM_LANES: usize = 8;
 
 /// `(sum x mu, sum mu)` in [`SUM_LANES`] partial sums, combined pairwise.
 #[inline]
@@ -228,12 +228,18 @@ fn centroid_sums(xs: &[f64], mu: &[f64]) -> (f64, f64) {
     let mut area = [0.0; SUM_LANES];
     let mut moment = [0.0; SUM_LANES];
     let chunks = n / SUM_LANES * SUM_LANES;
+    // Two passes, not one: in one, the compiler packs each lane's area and moment into a
+    // register (one sample per instruction) instead of packing lanes.
+    for m in mu[..chunks].chunks_exact(SUM_LANES) {
+        for l in 0..SUM_LANES {
+            area[l] += m[l];
+        }
+    }
     for (x, m) in xs[..chunks]
         .chunks_exact(SUM_LANES)
         .zip(mu[..chunks].chunks_exact(SUM_LANES))
     {
         for l in 0..SUM_LANES {
-            area[l] += m[l];
             moment[l] += x[l] * m[l];
         }
     }

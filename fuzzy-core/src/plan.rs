@@ -14,6 +14,7 @@
 
 mod compile;
 mod fire;
+mod grade;
 mod infer;
 mod scratch;
 mod sparse;
@@ -47,6 +48,8 @@ pub struct Plan {
     pub(crate) inputs: Vec<InputPlan>,
     /// Indexed by slot (input terms flattened, input by input).
     pub(crate) input_terms: Vec<IntervalMf>,
+    /// Indexed by slot: how [`Plan::grade`] evaluates the term.
+    pub(crate) slot_grades: Vec<grade::SlotGrade>,
     /// Postfix programs of all rules, concatenated.
     pub(crate) ops: Vec<Op>,
     /// Indexed by rule (all blocks, in order).
@@ -128,6 +131,8 @@ pub(crate) struct RulePlan {
     /// The slots the program loads, in program order, in `Plan::rule_slots` (empty unless
     /// `and_only`).
     pub(crate) slots: Range<u32>,
+    /// The two slots of the program `Load a, Load b, Or`: the grade is `S(mu[a], mu[b])`.
+    pub(crate) or_pair: Option<(u32, u32)>,
 }
 
 /// The centre-of-sets points of an IT2 Sugeno output with constant consequents and no
@@ -173,6 +178,10 @@ pub(crate) struct Link {
     /// Range in `Plan::link_hedges` of the hedges on this link's strength (Sugeno and
     /// Tsukamoto; empty for Mamdani links, whose hedges are sampled into the set).
     pub(crate) hedges: (u32, u32),
+    /// Index in `Plan::links` of the first link of the same output concluding the same
+    /// term with the same hedges and implication, so the same sampled set (itself when it
+    /// is the first; Mamdani only).
+    pub(crate) same_set: u32,
 }
 
 impl Link {
@@ -230,6 +239,10 @@ pub(crate) enum OutputKind {
         /// Range of the grid in `Plan::grids`.
         grid: Range<u32>,
         reducer: TypeReducer,
+        /// True when every sampled grade of the output's links is finite and not negative:
+        /// max-min and max-product aggregation then skip the NaN rules and merge the links
+        /// of one set (see `Link::same_set`).
+        unit_sets: bool,
     },
     Sugeno {
         weighted_sum: bool,
@@ -267,6 +280,22 @@ impl Consequent {
     /// are read by formulas only, on `stack`.
     #[inline]
     fn value(&self, x: &[f64], outputs: &[f64], degree: f64, stack: &mut [f64]) -> Interval {
+        if let Consequent::Constant(c) = self {
+            return *c;
+        }
+        self.value_of_function(x, outputs, degree, stack)
+    }
+
+    /// [`Consequent::value`] of the input-dependent consequents, out of line so that the
+    /// constant case inlines.
+    #[inline(never)]
+    fn value_of_function(
+        &self,
+        x: &[f64],
+        outputs: &[f64],
+        degree: f64,
+        stack: &mut [f64],
+    ) -> Interval {
         match self {
             Consequent::Constant(c) => *c,
             Consequent::Linear(linear) => Interval::point(linear.eval(x)),
@@ -412,12 +441,17 @@ impl Plan {
     /// point. Other rules are fired at every point. The results are the dense path's, bit
     /// for bit: unfired terms and rules are exactly 0 either way, and sums over rules run
     /// in rule order. Turning it off is for comparisons and benchmarks.
+    ///
+    /// Plans where it cannot pay are compiled without it (it then stays off): unless the
+    /// rules are one table ([`Plan::is_rule_table`]), the conjunctive rules it could skip
+    /// must be expected to skip about 8 rules at a point, which systems of a few rules, or
+    /// of `or` rules, are not.
     pub fn set_sparse(&mut self, on: bool) {
         self.sparse_on = on;
     }
 
-    /// True when [`Plan::eval`] uses sparse activation: it is on and some input has terms
-    /// of bounded support (see [`Plan::set_sparse`]).
+    /// True when [`Plan::eval`] uses sparse activation: it is on, some input has terms of
+    /// bounded support, and it pays (see [`Plan::set_sparse`]).
     #[must_use]
     pub fn is_sparse(&self) -> bool {
         self.sparse_on && self.sparse.is_some()
@@ -582,16 +616,5 @@ impl Plan {
         }
         scratch.previous[output_idx] = y;
         outputs[output_idx] = y;
-    }
-
-    /// The grade of the term in `slot` at `x` (type-1 systems evaluate the upper function
-    /// only).
-    #[inline]
-    pub(crate) fn grade(&self, slot: usize, x: f64) -> Interval {
-        let mf = &self.input_terms[slot];
-        match self.kind {
-            SystemType::Type1 => Interval::point(mf.eval_upper(x)),
-            SystemType::Interval2 => mf.eval(x),
-        }
     }
 }

@@ -77,6 +77,10 @@ impl Compiler {
                         _ => None,
                     }));
                 }
+                let or_pair = match *program {
+                    [Op::Load(a), Op::Load(b), Op::Or] => Some((a, b)),
+                    _ => None,
+                };
                 rules.push(RulePlan {
                     ops: start..self.ops.len() as u32,
                     weight: rule.weight,
@@ -84,6 +88,7 @@ impl Compiler {
                     and_only,
                     chain,
                     slots: slots_start..rule_slots.len() as u32,
+                    or_pair,
                 });
             }
             blocks.push(BlockPlan {
@@ -105,6 +110,8 @@ impl Compiler {
             let first_link = self.links.len() as u32;
             let method = output.method()?;
             let mut rule_idx = 0u32;
+            // (term, hedges, implication) of each distinct conclusion, with its first link.
+            let mut conclusions: Vec<(usize, &[Hedge], TNorm, u32)> = Vec::new();
             for block in system.blocks() {
                 for rule in &block.rules {
                     for consequent in rule.consequents.iter().filter(|c| c.output.0 == output_idx) {
@@ -119,6 +126,16 @@ impl Compiler {
                         if method != OutputMethod::Mamdani {
                             self.link_hedges.extend_from_slice(&consequent.hedges);
                         }
+                        let link_idx = self.links.len() as u32;
+                        let key = (consequent.term.0, &consequent.hedges[..], block.implication);
+                        let same_set = match conclusions.iter().find(|c| (c.0, c.1, c.2) == key) {
+                            Some(c) if method == OutputMethod::Mamdani => c.3,
+                            Some(_) => link_idx,
+                            None => {
+                                conclusions.push((key.0, key.1, key.2, link_idx));
+                                link_idx
+                            }
+                        };
                         self.links.push(Link {
                             rule: rule_idx,
                             term: consequent.term.0 as u32,
@@ -126,6 +143,7 @@ impl Compiler {
                             set,
                             span,
                             hedges: (hedges_start, self.link_hedges.len() as u32),
+                            same_set,
                         });
                     }
                     rule_idx += 1;
@@ -163,12 +181,23 @@ impl Compiler {
                         (0..integration.resolution()).map(|i| integration.sample(min, max, i)),
                     );
                     max_points = max_points.max(integration.resolution());
+                    let n = integration.resolution();
+                    let unit_sets = self.links[links.start as usize..links.end as usize]
+                        .iter()
+                        .all(|link| {
+                            let set = link.set as usize..link.set as usize + n;
+                            self.set_lo[set.clone()]
+                                .iter()
+                                .chain(&self.set_hi[set])
+                                .all(|g| g.is_finite() && *g >= 0.0)
+                        });
                     OutputKind::Mamdani {
                         defuzzifier: output.defuzzifier,
                         points: integration.points(),
                         aggregation: output.aggregation.unwrap_or(SNorm::Maximum),
                         grid: start..self.grids.len() as u32,
                         reducer: output.reducer,
+                        unit_sets,
                     }
                 }
                 OutputMethod::Sugeno => {
@@ -304,6 +333,7 @@ impl Compiler {
             kind: system.kind(),
             nan_input: system.nan_input,
             inputs,
+            slot_grades: super::grade::slot_grades(system.kind(), &input_terms),
             input_terms,
             ops: self.ops,
             rules,
@@ -324,6 +354,15 @@ impl Compiler {
             max_exact_vertices,
         };
         plan.table = super::table::Table::detect(&plan);
+        // Rule tables always keep their tables (their kernels are fired through them).
+        if plan.table.is_none()
+            && plan
+                .sparse
+                .as_ref()
+                .is_some_and(|sparse| !sparse.pays(&plan.inputs, &plan.input_terms))
+        {
+            plan.sparse = None;
+        }
         Ok(plan)
     }
 

@@ -29,16 +29,95 @@ impl Plan {
                 aggregation,
                 grid,
                 reducer,
+                unit_sets,
             } => {
                 let xs = &self.grids[grid.start as usize..grid.end as usize];
                 let n = xs.len();
+                // A type-1 centroid sums over the samples, in `defuzz::SUM_LANES` running
+                // sums by sample index modulo the lanes. Samples no fired set reaches hold the
+                // identity 0 and add exact zeros to those sums (a running sum starts at +0
+                // and never becomes -0), so only the window from the first whole lane block
+                // holding a fired sample to the last fired sample is filled and summed.
+                // Other defuzzifiers and the type reducers read every sample.
+                let window = self.kind == SystemType::Type1
+                    && *defuzzifier == Defuzzifier::Centroid
+                    && *points != SamplePoints::Trapezoid;
+                // Type-1 max aggregation over sets in [0, inf): the links of one set under
+                // min or product implication merge into its first link with the largest
+                // strength. The max of I(w_k, s) over k is I(max w_k, s) (min and max
+                // select operands; the rounding of w * s is monotonic in w for s >= 0), so
+                // the grades are the same values (a zero may take the other sign, which no
+                // defuzzifier sees). Links under other implications keep their own.
+                let merge =
+                    self.kind == SystemType::Type1 && *unit_sets && *aggregation == SNorm::Maximum;
+                let first_link = output.links.start;
+                let merged = &mut scratch.merged[..links.len()];
+                if merge {
+                    merged.fill(0.0);
+                }
+                let mut fired = false;
+                let mut finite = true;
+                let (mut lo, mut hi) = (n, 0);
+                for (link_idx, link) in links.iter().enumerate() {
+                    let w = scratch.w_hi[link.rule as usize];
+                    if w > 0.0 {
+                        fired = true;
+                        finite &= w.is_finite();
+                        if link.span.0 < link.span.1 {
+                            lo = lo.min(link.span.0 as usize);
+                            hi = hi.max(link.span.1 as usize);
+                        }
+                        if merge {
+                            let into = if mergeable(link.implication) {
+                                (link.same_set - first_link) as usize
+                            } else {
+                                link_idx
+                            };
+                            let m = &mut merged[into];
+                            *m = if *m > w { *m } else { w };
+                        }
+                    }
+                }
+                if !fired {
+                    return nan_reduced();
+                }
+                let (lo, hi) = if !window {
+                    (0, n)
+                } else if lo < hi {
+                    (lo / defuzz::SUM_LANES * defuzz::SUM_LANES, hi)
+                } else {
+                    (0, 0)
+                };
                 let (agg_lo, agg_hi) = (&mut scratch.agg_lo[..n], &mut scratch.agg_hi[..n]);
-                agg_hi.fill(aggregation.identity());
+                agg_hi[lo..hi].fill(aggregation.identity());
                 if self.kind == SystemType::Interval2 {
                     agg_lo.fill(aggregation.identity());
                 }
-                let mut fired = false;
-                for link in links {
+                if merge && finite {
+                    for (link, &w) in links.iter().zip(merged.iter()) {
+                        if w > 0.0 {
+                            let (first, end) = (link.span.0 as usize, link.span.1 as usize);
+                            let set = link.set as usize + first..link.set as usize + end;
+                            if mergeable(link.implication) {
+                                aggregate_max_finite(
+                                    link.implication,
+                                    w,
+                                    &self.set_hi[set],
+                                    &mut agg_hi[first..end],
+                                );
+                            } else {
+                                aggregate(
+                                    SNorm::Maximum,
+                                    link.implication,
+                                    w,
+                                    &self.set_hi[set],
+                                    &mut agg_hi[first..end],
+                                );
+                            }
+                        }
+                    }
+                }
+                for link in links.iter().filter(|_| !(merge && finite)) {
                     let (w_lo, w_hi) = (
                         scratch.w_lo[link.rule as usize],
                         scratch.w_hi[link.rule as usize],
@@ -47,7 +126,6 @@ impl Plan {
                     if !(w_hi > 0.0) {
                         continue;
                     }
-                    fired = true;
                     // Only the samples where the set is not 0: elsewhere I(w, 0) = 0 and
                     // S(agg, 0) = agg for every norm.
                     let (first, end) = (link.span.0 as usize, link.span.1 as usize);
@@ -69,13 +147,13 @@ impl Plan {
                         );
                     }
                 }
-                if !fired {
-                    return nan_reduced();
-                }
                 match self.kind {
-                    SystemType::Type1 => {
-                        Reduced::point(defuzz::defuzzify(*defuzzifier, *points, xs, agg_hi))
-                    }
+                    SystemType::Type1 => Reduced::point(defuzz::defuzzify(
+                        *defuzzifier,
+                        *points,
+                        &xs[lo..hi],
+                        &agg_hi[lo..hi],
+                    )),
                     SystemType::Interval2 => reducer.reduce(&SortedFirings {
                         left_c: xs,
                         left_lo: agg_lo,
@@ -364,6 +442,35 @@ impl Plan {
         } else {
             w
         }
+    }
+}
+
+/// True for the implications whose links of one set merge (see `Link::same_set`).
+#[inline]
+fn mergeable(implication: TNorm) -> bool {
+    matches!(implication, TNorm::Minimum | TNorm::Product)
+}
+
+/// [`aggregate`] for max aggregation with min or product implication (others go to
+/// `aggregate`) when `w` and `set` are finite: then no operand is NaN, and the NaN rules
+/// are left out (the selects are `aggregate`'s, so the results are its values).
+#[inline]
+fn aggregate_max_finite(implication: TNorm, w: f64, set: &[f64], agg: &mut [f64]) {
+    debug_assert!(w.is_finite() && set.iter().all(|s| s.is_finite()));
+    match implication {
+        TNorm::Minimum => {
+            for (a, &s) in agg.iter_mut().zip(set) {
+                let m = if w < s { w } else { s };
+                *a = if *a > m { *a } else { m };
+            }
+        }
+        TNorm::Product => {
+            for (a, &s) in agg.iter_mut().zip(set) {
+                let m = w * s;
+                *a = if *a > m { *a } else { m };
+            }
+        }
+        _ => aggregate(SNorm::Maximum, implication, w, set, agg),
     }
 }
 
