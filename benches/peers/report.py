@@ -98,7 +98,7 @@ w("- pyfuzzylite %s, scikit-fuzzy %s, pyit2fls %s (numpy %s), Python %s; harness
 w("- Plain C loop `plain_fpd.c` (structure of arrays, %s, -O3 -march=native): the practical limit." % gcc)
 w("- Juzzy (Java) is in no package registry, so it is not measured here.")
 if load_after:
-    w("- Machine %s (other builds were running: treat ratios within 2x of a goal as uncertain)." % load_after[0].strip())
+    w("- Machine %s (a shared virtual machine: single runs vary by up to 2x even when it is idle, so treat ratios within 2x of a goal as uncertain)." % load_after[0].strip())
 w("")
 w("## Outputs agree")
 w("")
