@@ -6,40 +6,15 @@
 //! pay) must keep. Also fuzzylite's hybrid tipper: one at a time (recording or not, sparse
 //! activation on or off) equals the batch and the reference.
 
+#[path = "common_rng.rs"]
+mod common_rng;
 #[path = "common_systems.rs"]
 mod common_systems;
 
+use common_rng::Rng;
 use fuzzy_core::batch::BatchScratch;
 use fuzzy_core::*;
 use proptest::prelude::*;
-
-/// splitmix64: the systems are built from one seed so that proptest only draws numbers.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-    fn chance(&mut self, p: f64) -> bool {
-        self.unit() < p
-    }
-    fn pick<T: Copy>(&mut self, items: &[T]) -> T {
-        items[self.below(items.len())]
-    }
-}
 
 const INTEGRAL: [Defuzzifier; 5] = [
     Defuzzifier::Centroid,

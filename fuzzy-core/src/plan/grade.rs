@@ -33,31 +33,34 @@ pub(crate) enum SlotGrade {
 pub(super) fn slot_grades(kind: SystemType, input_terms: &[IntervalMf]) -> Vec<SlotGrade> {
     input_terms
         .iter()
-        .map(|mf| {
-            if kind != SystemType::Type1 {
-                return SlotGrade::General;
-            }
-            let height = mf.upper().height();
-            match *mf.upper().shape() {
-                Shape::Triangle { a, b, c } => SlotGrade::Triangle {
-                    a,
-                    b,
-                    c,
-                    height,
-                    slopes: slopes(b - a, c - b),
-                },
-                Shape::Trapezoid { a, b, c, d } => SlotGrade::Trapezoid {
-                    a,
-                    b,
-                    c,
-                    d,
-                    height,
-                    slopes: slopes(b - a, d - c),
-                },
-                _ => SlotGrade::General,
-            }
+        .map(|mf| match kind {
+            SystemType::Type1 => upper_grade(mf),
+            SystemType::Interval2 => SlotGrade::General,
         })
         .collect()
+}
+
+/// The [`SlotGrade`] of a term's upper function.
+pub(super) fn upper_grade(mf: &IntervalMf) -> SlotGrade {
+    let height = mf.upper().height();
+    match *mf.upper().shape() {
+        Shape::Triangle { a, b, c } => SlotGrade::Triangle {
+            a,
+            b,
+            c,
+            height,
+            slopes: slopes(b - a, c - b),
+        },
+        Shape::Trapezoid { a, b, c, d } => SlotGrade::Trapezoid {
+            a,
+            b,
+            c,
+            d,
+            height,
+            slopes: slopes(b - a, d - c),
+        },
+        _ => SlotGrade::General,
+    }
 }
 
 impl Plan {

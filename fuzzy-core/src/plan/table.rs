@@ -11,11 +11,11 @@
 mod pair;
 mod shapes;
 
+use super::grade::{upper_grade, SlotGrade};
 use super::*;
 use crate::it2::Lower;
-use crate::mf::Shape;
 use crate::norm::TNorm;
-use crate::select::{slopes, trapezoid_select, triangle_select, Slopes};
+use crate::select::{trapezoid_select, triangle_select};
 use alloc::vec;
 use shapes::AxisShapes;
 
@@ -116,30 +116,20 @@ struct Axis {
     pairwise: bool,
 }
 
-/// A slot's grade, with the common shapes inlined (the arithmetic of `mf.rs`).
+/// A slot's grade: the upper function's shape inlined where it is a triangle or a
+/// trapezoid ([`SlotGrade`]), and how the lower function follows it.
 #[derive(Clone, Copy, Debug)]
-enum Grade {
-    Triangle {
-        a: f64,
-        b: f64,
-        c: f64,
-        height: f64,
-        lower: LowerHeight,
-        /// `1 / (b - a)` and `1 / (c - b)` when both are exact (see [`Slopes`]).
-        slopes: Slopes,
-    },
-    Trapezoid {
-        a: f64,
-        b: f64,
-        c: f64,
-        d: f64,
-        height: f64,
-        lower: LowerHeight,
-        /// `1 / (b - a)` and `1 / (d - c)` when both are exact.
-        slopes: Slopes,
-    },
+struct Grade {
+    upper: SlotGrade,
+    lower: LowerHeight,
+}
+
+impl Grade {
     /// Any other term: [`Plan::grade`].
-    General,
+    const GENERAL: Grade = Grade {
+        upper: SlotGrade::General,
+        lower: LowerHeight::Same,
+    };
 }
 
 /// The lower function of an inlined grade.
@@ -260,7 +250,7 @@ impl Table {
                 base,
                 lo: [f64::INFINITY; MAX_TERMS],
                 hi: [f64::INFINITY; MAX_TERMS],
-                grade: [Grade::General; MAX_TERMS],
+                grade: [Grade::GENERAL; MAX_TERMS],
                 shapes: AxisShapes::of(&grades[base..base + len]),
                 pairwise: false,
             };
@@ -366,7 +356,6 @@ impl Table {
 /// The inlined form of a term's grade, where there is one.
 fn grade_of(mf: &IntervalMf, kind: SystemType) -> Grade {
     let upper = mf.upper();
-    let height = upper.height();
     let lower = match (kind, mf.lower()) {
         (SystemType::Type1, _) | (_, Lower::Same) => LowerHeight::Same,
         (_, Lower::Explicit(lower)) if lower.shape() == upper.shape() => {
@@ -377,27 +366,11 @@ fn grade_of(mf: &IntervalMf, kind: SystemType) -> Grade {
         (_, Lower::Scaled { height, lag, .. }) if *lag == [0.0, 0.0] => {
             LowerHeight::Scaled(*height)
         }
-        _ => return Grade::General,
+        _ => return Grade::GENERAL,
     };
-    match *upper.shape() {
-        Shape::Triangle { a, b, c } => Grade::Triangle {
-            a,
-            b,
-            c,
-            height,
-            lower,
-            slopes: slopes(b - a, c - b),
-        },
-        Shape::Trapezoid { a, b, c, d } => Grade::Trapezoid {
-            a,
-            b,
-            c,
-            d,
-            height,
-            lower,
-            slopes: slopes(b - a, d - c),
-        },
-        _ => Grade::General,
+    Grade {
+        upper: upper_grade(mf),
+        lower,
     }
 }
 
@@ -621,25 +594,23 @@ impl Plan {
     /// [`Plan::grade`] of a slot at a non-NaN `x`, inlined for the common shapes.
     #[inline(always)]
     fn table_grade(&self, grade: Grade, slot: usize, x: f64) -> Interval {
-        let (unit, height, lower) = match grade {
-            Grade::Triangle {
+        let (unit, height, lower) = match grade.upper {
+            SlotGrade::Triangle {
                 a,
                 b,
                 c,
                 height,
-                lower,
                 slopes,
-            } => (triangle_select(a, b, c, slopes, x), height, lower),
-            Grade::Trapezoid {
+            } => (triangle_select(a, b, c, slopes, x), height, grade.lower),
+            SlotGrade::Trapezoid {
                 a,
                 b,
                 c,
                 d,
                 height,
-                lower,
                 slopes,
-            } => (trapezoid_select(a, b, c, d, slopes, x), height, lower),
-            Grade::General => return self.grade(slot, x),
+            } => (trapezoid_select(a, b, c, d, slopes, x), height, grade.lower),
+            SlotGrade::General => return self.grade(slot, x),
         };
         let upper = height * unit;
         match lower {

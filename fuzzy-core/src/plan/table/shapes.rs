@@ -2,6 +2,7 @@
 //! indexed by term: no per-term dispatch on the shape or on the kind of slopes.
 
 use super::*;
+use crate::plan::grade::SlotGrade;
 use crate::select::trapezoid_unit;
 
 /// One input's terms as trapezoids (a triangle is the trapezoid with `c == b`: the same
@@ -33,25 +34,23 @@ impl AxisShapes {
         };
         let mut exact = [false; MAX_TERMS];
         for (k, grade) in grades.iter().enumerate().take(MAX_TERMS) {
-            let (corners, height, lower, slopes) = match *grade {
-                Grade::Triangle {
+            let (corners, height, slopes) = match grade.upper {
+                SlotGrade::Triangle {
                     a,
                     b,
                     c,
                     height,
-                    lower,
                     slopes,
-                } => ([a, b, b, c], height, lower, slopes),
-                Grade::Trapezoid {
+                } => ([a, b, b, c], height, slopes),
+                SlotGrade::Trapezoid {
                     a,
                     b,
                     c,
                     d,
                     height,
-                    lower,
                     slopes,
-                } => ([a, b, c, d], height, lower, slopes),
-                Grade::General => return None,
+                } => ([a, b, c, d], height, slopes),
+                SlotGrade::General => return None,
             };
             let [a, b, c, d] = corners;
             shapes.corners[k] = corners;
@@ -61,7 +60,7 @@ impl AxisShapes {
             };
             exact[k] = slopes.is_some();
             shapes.height[k] = height;
-            shapes.lower[k] = match lower {
+            shapes.lower[k] = match grade.lower {
                 LowerHeight::Same => height,
                 LowerHeight::Scaled(h) => h,
             };
