@@ -172,19 +172,8 @@ fn pair_sums(
     scratch: &Scratch,
     and: impl Fn(f64, f64) -> f64,
 ) -> (f64, f64) {
-    if let [Axis {
-        shapes: Some(first),
-        pairwise: true,
-        ..
-    }, Axis {
-        shapes: Some(second),
-        pairwise: true,
-        ..
-    }] = pair
-    {
-        if table.finite_values {
-            return window_sums(table, pair, [first, second], value, &scratch.x, and);
-        }
+    if let (Some(shapes), true) = (windows(pair), table.finite_values) {
+        return window_sums(table, pair, shapes, value, &scratch.x, and);
     }
     let PairGrades {
         hi: mu,
@@ -214,6 +203,24 @@ fn pair_sums(
         }
     }
     (sum_w, sum_wz)
+}
+
+/// The shapes of a pair whose two axes are both `pairwise`: their two-term windows hold
+/// every fired cell.
+#[inline(always)]
+fn windows(pair: &[Axis; 2]) -> Option<[&AxisShapes; 2]> {
+    match pair {
+        [Axis {
+            shapes: Some(first),
+            pairwise: true,
+            ..
+        }, Axis {
+            shapes: Some(second),
+            pairwise: true,
+            ..
+        }] => Some([first, second]),
+        _ => None,
+    }
 }
 
 /// [`pair_sums`] on two `pairwise` axes: the 2 x 2 cells of each input's two terms that can
@@ -384,19 +391,7 @@ fn pair_cos(
         w_lo: [0.0; MAX_CELLS],
         w_hi: [0.0; MAX_CELLS],
     };
-    let window = match pair {
-        [Axis {
-            shapes: Some(first),
-            pairwise: true,
-            ..
-        }, Axis {
-            shapes: Some(second),
-            pairwise: true,
-            ..
-        }] => Some([first, second]),
-        _ => None,
-    };
-    let any_fired = match window {
+    let any_fired = match windows(pair) {
         Some(shapes) => window_cells(table, pair, shapes, &scratch.x, &and, &mut fired),
         None => general_cells(table, pair, plan, &scratch.x, &and, &mut fired)?,
     };
