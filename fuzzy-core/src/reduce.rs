@@ -449,47 +449,49 @@ fn well_formed(c: &[f64], lo: &[f64], hi: &[f64]) -> bool {
 }
 
 /// The KM switch point for `y`: the largest `k` with `c[k] <= y`, or 0 when there is none
-/// (`y` below `c[0]` by rounding, or NaN). Binary search; `c` ascending.
+/// (`y` below `c[0]` by rounding, or NaN); `c` ascending.
+///
+/// Up to [`COUNTED_POINTS`] points the `c[k] <= y` are counted without branches (a binary
+/// search mispredicts about every other step there); above, a binary search. Both give the
+/// length of the prefix where `c[k] <= y`.
 #[inline]
 fn switch_index(c: &[f64], y: f64) -> u32 {
     debug_assert!(!c.is_empty());
-    c.partition_point(|&x| x <= y).saturating_sub(1) as u32
+    let below = if c.len() <= COUNTED_POINTS {
+        c.iter().map(|&x| usize::from(x <= y)).sum()
+    } else {
+        c.partition_point(|&x| x <= y)
+    };
+    below.saturating_sub(1) as u32
 }
+
+/// Most points whose KM switch point is found by counting (see [`switch_index`]).
+const COUNTED_POINTS: usize = 32;
 
 /// `y` at left switch point `k`: upper grades on `0..=k`, lower after. 0/0 gives NaN.
 #[inline]
 fn left_at(c: &[f64], lo: &[f64], hi: &[f64], k: u32) -> f64 {
-    let n = c.len();
-    let k = (k as usize).min(n - 1);
-    let (lo, hi) = (&lo[..n], &hi[..n]);
-    let mut num = 0.0;
-    let mut den = 0.0;
-    for i in 0..=k {
-        num += hi[i] * c[i];
-        den += hi[i];
-    }
-    for i in k + 1..n {
-        num += lo[i] * c[i];
-        den += lo[i];
-    }
-    num / den
+    weighted_at(c, hi, lo, k)
 }
 
 /// `y` at right switch point `k`: lower grades on `0..=k`, upper after. 0/0 gives NaN.
 #[inline]
 fn right_at(c: &[f64], lo: &[f64], hi: &[f64], k: u32) -> f64 {
+    weighted_at(c, lo, hi, k)
+}
+
+/// `sum w c / sum w` with the grades `w` of `first` on `0..=k` and of `then` after, summed
+/// in index order. One loop with a select: the split at `k` costs no branches.
+#[inline(always)]
+fn weighted_at(c: &[f64], first: &[f64], then: &[f64], k: u32) -> f64 {
     let n = c.len();
-    let k = (k as usize).min(n - 1);
-    let (lo, hi) = (&lo[..n], &hi[..n]);
+    let (first, then) = (&first[..n], &then[..n]);
     let mut num = 0.0;
     let mut den = 0.0;
-    for i in 0..=k {
-        num += lo[i] * c[i];
-        den += lo[i];
-    }
-    for i in k + 1..n {
-        num += hi[i] * c[i];
-        den += hi[i];
+    for i in 0..n {
+        let w = if i <= k as usize { first[i] } else { then[i] };
+        num += w * c[i];
+        den += w;
     }
     num / den
 }
@@ -507,6 +509,21 @@ mod tests {
             right_c: c,
             right_lo: lo,
             right_hi: hi,
+        }
+    }
+
+    /// Both ways of `switch_index` (counting, binary search) against its definition, on
+    /// ascending points with ties, at the points, between them and outside.
+    #[test]
+    fn switch_index_is_the_last_point_at_or_below_y() {
+        for n in [1, 2, 5, COUNTED_POINTS, COUNTED_POINTS + 1, 70] {
+            let c: Vec<f64> = (0..n).map(|i| (i / 3) as f64).collect();
+            for probe in -2..=(2 * n as i64 / 3 + 2) {
+                let y = probe as f64 * 0.5;
+                let expected = c.iter().rposition(|&x| x <= y).unwrap_or(0) as u32;
+                assert_eq!(switch_index(&c, y), expected, "n = {n}, y = {y}");
+            }
+            assert_eq!(switch_index(&c, f64::NAN), 0);
         }
     }
 
