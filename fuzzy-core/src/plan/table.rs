@@ -67,6 +67,9 @@ struct CosTable {
     /// Indexed by cell: rank in the ascending order of right consequent ends, and that end.
     right_rank: Vec<u32>,
     right_c: Vec<f64>,
+    /// When both axes of the pair are `pairwise`, indexed by window (see
+    /// `window_orders` in pair.rs): the window's four cells in each sorted order.
+    windows: Vec<[[u8; 4]; 2]>,
 }
 
 impl Axis {
@@ -273,7 +276,10 @@ impl Table {
             _ => None,
         };
         let cos = match (&pair, plan.outputs.as_slice()) {
-            (Some(_), [only]) => cos_of(plan, only),
+            (Some(pair), [only]) => cos_of(plan, only).map(|mut cos| {
+                cos.windows = pair::window_orders(pair, &nest, &stride, &cos);
+                cos
+            }),
             _ => None,
         };
         let finite_values = fused
@@ -447,6 +453,7 @@ fn cos_of(plan: &Plan, output: &OutputPlan) -> Option<CosTable> {
         left_c,
         right_rank,
         right_c,
+        windows: Vec::new(),
     })
 }
 

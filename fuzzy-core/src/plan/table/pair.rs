@@ -274,12 +274,14 @@ fn window_sums(
 const MAX_CELLS: usize = 16;
 
 /// The cells of a pair whose upper strength is not 0, in rule order, with their weighted
-/// lower and upper strengths.
+/// lower and upper strengths; or, on two `pairwise` axes, the four cells of a window
+/// whether they fired or not (`window` tells which; the unfired have `w_hi == 0`).
 struct Fired {
     n: usize,
     cells: [u32; MAX_CELLS],
     w_lo: [f64; MAX_CELLS],
     w_hi: [f64; MAX_CELLS],
+    window: Option<usize>,
 }
 
 impl Fired {
@@ -287,13 +289,53 @@ impl Fired {
     /// kept: no branch).
     #[inline(always)]
     fn keep(&mut self, cell: usize, lo: f64, hi: f64, weight: f64) {
+        let hi_w = self.put(self.n % MAX_CELLS, cell, lo, hi, weight);
+        self.n += usize::from(hi_w != 0.0);
+    }
+
+    /// Writes `cell` at `at`; returns its weighted upper strength.
+    #[inline(always)]
+    fn put(&mut self, at: usize, cell: usize, lo: f64, hi: f64, weight: f64) -> f64 {
         let hi_w = weight * hi;
-        let at = self.n % MAX_CELLS;
         self.cells[at] = cell as u32;
         self.w_lo[at] = weight * ordered_lower(Interval::new(lo, hi));
         self.w_hi[at] = hi_w;
-        self.n += usize::from(hi_w != 0.0);
+        hi_w
     }
+}
+
+/// For each window of two `pairwise` axes, its four cells (numbered `2 * a + b` for the
+/// outer term `start + a` and the inner term `start + b`, as [`window_cells`] writes them)
+/// in the ascending order of the left ends and of the right ends. Empty unless both axes
+/// are `pairwise` and every end is finite. Windows are numbered `outer_start * (inner_terms - 1) + inner_start`.
+pub(super) fn window_orders(
+    pair: &[Axis; 2],
+    nest: &[u32],
+    stride: &[u32],
+    cos: &CosTable,
+) -> Vec<[[u8; 4]; 2]> {
+    // A window's unfired cells add `0 * c` to the point reducers' sums: zeros only where
+    // `c` is finite.
+    let finite = cos.left_c.iter().chain(&cos.right_c).all(|c| c.is_finite());
+    if windows(pair).is_none() || !finite {
+        return Vec::new();
+    }
+    let (outer, inner) = (nest[0] as usize, nest[1] as usize);
+    let (s_outer, s_inner) = (stride[outer] as usize, stride[inner] as usize);
+    let mut orders = Vec::new();
+    for i in 0..pair[outer].terms - 1 {
+        for j in 0..pair[inner].terms - 1 {
+            let cell =
+                |p: u8| (i + usize::from(p / 2)) * s_outer + (j + usize::from(p % 2)) * s_inner;
+            let order = |rank: &[u32]| {
+                let mut order = [0, 1, 2, 3];
+                order.sort_by_key(|&p| rank.get(cell(p)).copied().unwrap_or(u32::MAX));
+                order
+            };
+            orders.push([order(&cos.left_rank), order(&cos.right_rank)]);
+        }
+    }
+    orders
 }
 
 /// [`Fired`] cells of two `pairwise` axes: the 2 x 2 cells of their windows. True when
@@ -328,10 +370,12 @@ fn window_cells(
             let (t0, t1) = if outer == 0 { (a, b) } else { (b, a) };
             let hi = and(mu_hi[0][t0], mu_hi[1][t1]);
             let weight = table.weight[cell];
-            fired.keep(cell, and(mu_lo[0][t0], mu_lo[1][t1]), hi, weight);
-            any |= weight * hi > 0.0;
+            let hi_w = fired.put(2 * a + b, cell, and(mu_lo[0][t0], mu_lo[1][t1]), hi, weight);
+            any |= hi_w > 0.0;
         }
     }
+    fired.n = 4;
+    fired.window = Some(start[outer] * (pair[inner].terms - 1) + start[inner]);
     any
 }
 
@@ -390,8 +434,10 @@ fn pair_cos(
         cells: [0; MAX_CELLS],
         w_lo: [0.0; MAX_CELLS],
         w_hi: [0.0; MAX_CELLS],
+        window: None,
     };
-    let any_fired = match windows(pair) {
+    // Windows hold unfired cells too, which only `cos.windows` knows how to skip.
+    let any_fired = match windows(pair).filter(|_| !cos.windows.is_empty()) {
         Some(shapes) => window_cells(table, pair, shapes, &scratch.x, &and, &mut fired),
         None => general_cells(table, pair, plan, &scratch.x, &and, &mut fired)?,
     };
@@ -402,6 +448,7 @@ fn pair_cos(
         cells,
         w_lo,
         w_hi,
+        window,
     } = &fired;
     let n = *n;
     let out = &mut scratch.reduced[0];
@@ -410,7 +457,8 @@ fn pair_cos(
         return Some(f64::NAN);
     }
     // The point reducers need no sorting: their sums run in rule order, as in
-    // `center_of_sets` (the points it keeps besides these add exact zeros).
+    // `center_of_sets` (the points it keeps besides these add exact zeros, as do a
+    // window's unfired cells: window orders exist only for finite ends).
     if reducer.is_point() {
         let mut c_lo = [0.0f64; MAX_CELLS];
         let mut c_hi = [0.0f64; MAX_CELLS];
@@ -423,9 +471,6 @@ fn pair_cos(
             return Some(y);
         }
     }
-    // Kept points in each sorted order. A pair has at most 64 cells, so each order's
-    // ranks of the fired cells fit in one bitmask, which lists them ascending with no
-    // comparisons.
     let [left_c, left_lo, left_hi, right_c, right_lo, right_hi] = &mut scratch.sorted;
     let (kept_left, kept_right) = (&mut scratch.kept_left, &mut scratch.kept_right);
     let sides = [
@@ -446,7 +491,33 @@ fn pair_cos(
             &mut *kept_right,
         ),
     ];
-    for (rank, c, out_c, out_lo, out_hi, kept) in sides {
+    let mut n_kept = n;
+    for (side, (rank, c, out_c, out_lo, out_hi, kept)) in sides.into_iter().enumerate() {
+        let (out_c, out_lo, out_hi, kept) = (
+            &mut out_c[..n],
+            &mut out_lo[..n],
+            &mut out_hi[..n],
+            &mut kept[..n],
+        );
+        // A window's cells come in the order found at compile time; the unfired ones
+        // are written and then overwritten (the count moves only past a fired cell).
+        if let Some(order) = window.and_then(|w| cos.windows.get(w)) {
+            let mut m = 0;
+            for &p in &order[side] {
+                let (p, at) = (usize::from(p) % 4, m % 4);
+                let cell = cells[p] as usize;
+                out_c[at] = c[cell];
+                out_lo[at] = w_lo[p];
+                out_hi[at] = w_hi[p];
+                kept[at] = rank[cell];
+                m += usize::from(w_hi[p] != 0.0);
+            }
+            n_kept = m;
+            continue;
+        }
+        // Kept points in each sorted order. A pair has at most 64 cells, so each order's
+        // ranks of the fired cells fit in one bitmask, which lists them ascending with no
+        // comparisons.
         let mut mask = 0u64;
         let mut at_rank = [0u8; 64];
         for k in 0..n {
@@ -454,12 +525,6 @@ fn pair_cos(
             mask |= 1 << r;
             at_rank[r as usize] = k as u8;
         }
-        let (out_c, out_lo, out_hi, kept) = (
-            &mut out_c[..n],
-            &mut out_lo[..n],
-            &mut out_hi[..n],
-            &mut kept[..n],
-        );
         for m in 0..n {
             let r = mask.trailing_zeros();
             mask &= mask.wrapping_sub(1);
@@ -470,6 +535,7 @@ fn pair_cos(
             kept[m] = r;
         }
     }
+    let n = n_kept;
     // Reduced in place, for the same reason.
     let out = &mut scratch.reduced[0];
     reducer.reduce_into(
