@@ -91,6 +91,9 @@ pub struct Plan {
     /// The rule table, when the rules are one complete grid (fired by `fire_table`
     /// instead of `fire_sparse` when sparse activation is on).
     pub(crate) table: Option<table::Table>,
+    /// The type-1 window kernel of `table`, when it has one: [`Plan::try_eval`]'s own
+    /// entry for it (with sparse activation on, as the table kernels).
+    pub(crate) window: Option<alloc::boxed::Box<table::WindowKernel>>,
 }
 
 #[derive(Clone, Debug)]
@@ -99,6 +102,26 @@ pub(crate) struct InputPlan {
     pub(crate) max: f64,
     pub(crate) out_of_range: OutOfRange,
     pub(crate) slots: Range<u32>,
+}
+
+impl InputPlan {
+    /// The value an input is evaluated at: as given, or clamped under
+    /// [`OutOfRange::Clamp`]. NaN when refused: NaN input, or out of range under
+    /// [`OutOfRange::Error`] (see [`Plan::refuse`]). One float in a register, where a
+    /// `Result` carrying the reason cost the hot loop moves.
+    #[inline(always)]
+    pub(crate) fn admit(&self, value: f64) -> f64 {
+        if value < self.min || value > self.max {
+            match self.out_of_range {
+                OutOfRange::AsIs => value,
+                OutOfRange::Clamp => value.clamp(self.min, self.max),
+                OutOfRange::Error => f64::NAN,
+            }
+        } else {
+            // NaN fails both comparisons and comes here.
+            value
+        }
+    }
 }
 
 /// One instruction of an antecedent program.
@@ -510,6 +533,22 @@ impl Plan {
                 outputs: self.outputs.len(),
             });
         }
+        // The type-1 window kernel has an entry of its own, taken before the general entry
+        // sets up.
+        if let (Some(kernel), true, false) = (&self.window, self.sparse_on, scratch.recording) {
+            return self.eval_window(kernel, inputs, scratch, outputs);
+        }
+        self.eval_general(inputs, scratch, outputs)
+    }
+
+    /// [`Plan::try_eval`] with the lengths checked, by any kernel.
+    #[inline(never)]
+    fn eval_general(
+        &self,
+        inputs: &[f64],
+        scratch: &mut Scratch,
+        outputs: &mut [f64],
+    ) -> core::result::Result<(), EvalError> {
         let sparse = if self.sparse_on {
             self.sparse.as_ref()
         } else {
@@ -517,27 +556,10 @@ impl Plan {
         };
         let table = sparse.and(self.table.as_ref());
         for (input_idx, (plan, &value)) in self.inputs.iter().zip(inputs).enumerate() {
-            let x = if value.is_nan() {
-                outputs.fill(f64::NAN);
-                return match self.nan_input {
-                    NanInput::Propagate => Ok(()),
-                    NanInput::Error => Err(EvalError::NanInput { input: input_idx }),
-                };
-            } else if value < plan.min || value > plan.max {
-                match plan.out_of_range {
-                    OutOfRange::AsIs => value,
-                    OutOfRange::Clamp => value.clamp(plan.min, plan.max),
-                    OutOfRange::Error => {
-                        outputs.fill(f64::NAN);
-                        return Err(EvalError::OutOfRange {
-                            input: input_idx,
-                            value,
-                        });
-                    }
-                }
-            } else {
-                value
-            };
+            let x = plan.admit(value);
+            if x.is_nan() {
+                return self.refuse(input_idx, value, outputs);
+            }
             scratch.x[input_idx] = x;
             if table.is_some() {
                 continue;
@@ -583,6 +605,26 @@ impl Plan {
             self.publish(output_idx, reduced, scratch, outputs, &mut result);
         }
         result
+    }
+
+    /// The outcome of an evaluation whose input `input_idx` is refused at `value` (see
+    /// [`InputPlan::admit`]): NaN outputs, and an error unless a NaN input propagates.
+    #[cold]
+    pub(crate) fn refuse(
+        &self,
+        input_idx: usize,
+        value: f64,
+        outputs: &mut [f64],
+    ) -> core::result::Result<(), EvalError> {
+        outputs.fill(f64::NAN);
+        match (value.is_nan(), self.nan_input) {
+            (true, NanInput::Propagate) => Ok(()),
+            (true, NanInput::Error) => Err(EvalError::NanInput { input: input_idx }),
+            (false, _) => Err(EvalError::OutOfRange {
+                input: input_idx,
+                value,
+            }),
+        }
     }
 
     /// Writes an output from its reduction: the no-fire policy, the range lock, and

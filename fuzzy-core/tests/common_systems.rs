@@ -16,27 +16,30 @@ pub const TABLE2: [[usize; 5]; 5] = [
 const PEAKS: [f64; 5] = [-1.0, -0.5, 0.0, 0.5, 1.0];
 const NAMES: [&str; 5] = ["NB", "NS", "ZE", "PS", "PB"];
 
-fn fpd_input(name: &str, alpha: Option<f64>) -> Input {
-    NAMES
-        .iter()
-        .zip(PEAKS)
-        .fold(Input::new(name, -1.0, 1.0), |input, (term, peak)| {
-            let upper = Mf::triangle(peak - 0.5, peak, peak + 0.5).expect("valid triangle");
-            let set = match alpha {
-                None => IntervalMf::from_type1(upper),
-                Some(alpha) => {
-                    // The paper's m1 = m3 = 1 - alpha, m2 = alpha read as: ZE gets alpha.
-                    let height = if *term == "ZE" { alpha } else { 1.0 - alpha };
-                    let lower = upper.clone().with_height(height).expect("height in [0, 1]");
-                    IntervalMf::new(upper, lower).expect("scaled lower lies below upper")
-                }
-            };
-            input.with_term(*term, set)
-        })
+fn fpd_input(name: &str, alpha: Option<f64>, policy: OutOfRange) -> Input {
+    let input = Input::new(name, -1.0, 1.0).with_out_of_range(policy);
+    NAMES.iter().zip(PEAKS).fold(input, |input, (term, peak)| {
+        let upper = Mf::triangle(peak - 0.5, peak, peak + 0.5).expect("valid triangle");
+        let set = match alpha {
+            None => IntervalMf::from_type1(upper),
+            Some(alpha) => {
+                // The paper's m1 = m3 = 1 - alpha, m2 = alpha read as: ZE gets alpha.
+                let height = if *term == "ZE" { alpha } else { 1.0 - alpha };
+                let lower = upper.clone().with_height(height).expect("height in [0, 1]");
+                IntervalMf::new(upper, lower).expect("scaled lower lies below upper")
+            }
+        };
+        input.with_term(*term, set)
+    })
 }
 
 /// The paper's 5 x 5 fuzzy PD: type-1 when `alpha` is `None`, else IT2 with lower heights.
 pub fn fpd(alpha: Option<f64>, reducer: TypeReducer) -> System {
+    fpd_with_policy(alpha, reducer, OutOfRange::AsIs)
+}
+
+/// [`fpd`] with both inputs under the out-of-range `policy`.
+pub fn fpd_with_policy(alpha: Option<f64>, reducer: TypeReducer, policy: OutOfRange) -> System {
     let kind = if alpha.is_some() {
         SystemType::Interval2
     } else {
@@ -44,10 +47,10 @@ pub fn fpd(alpha: Option<f64>, reducer: TypeReducer) -> System {
     };
     let mut system = System::new("FPD", kind);
     let e = system
-        .add_input(fpd_input("E", alpha))
+        .add_input(fpd_input("E", alpha, policy))
         .expect("valid input");
     let de = system
-        .add_input(fpd_input("dE", alpha))
+        .add_input(fpd_input("dE", alpha, policy))
         .expect("valid input");
     let mut output = NAMES
         .iter()
@@ -149,9 +152,11 @@ pub fn fuzzylite_hybrid_tipper() -> System {
 /// consequent constants, `and` as given, min implication, max aggregation, centroid.
 pub fn fpd_mamdani(and: TNorm, integration: Integration) -> System {
     let mut system = System::new("FPD-Mamdani", SystemType::Type1);
-    let e = system.add_input(fpd_input("E", None)).expect("valid input");
+    let e = system
+        .add_input(fpd_input("E", None, OutOfRange::AsIs))
+        .expect("valid input");
     let de = system
-        .add_input(fpd_input("dE", None))
+        .add_input(fpd_input("dE", None, OutOfRange::AsIs))
         .expect("valid input");
     let mut output = NAMES
         .iter()

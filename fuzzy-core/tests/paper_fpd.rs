@@ -3,7 +3,7 @@
 
 mod common_systems;
 
-use common_systems::{fpd, fuzzylite_hybrid_tipper};
+use common_systems::{fpd, fpd_with_policy, fuzzylite_hybrid_tipper};
 use fuzzy_core::*;
 
 fn eval1(plan: &Plan, inputs: &[f64]) -> f64 {
@@ -79,6 +79,52 @@ fn nan_input_gives_nan_or_error() {
         plan.try_eval(&[0.0, f64::NAN], &mut scratch, &mut out),
         Err(EvalError::NanInput { input: 1 })
     );
+}
+
+/// Every kernel (the type-1 window kernel, the IT2 pair kernel, the sparse and dense
+/// paths, recording or not) admits the inputs in order: the first refused one is reported,
+/// and a clamped input evaluates as the range's end.
+#[test]
+fn input_policies_are_applied_in_input_order_by_every_kernel() {
+    for alpha in [None, Some(0.3)] {
+        for (sparse, recording) in [(true, false), (true, true), (false, false)] {
+            let build = |policy| {
+                let mut system = fpd_with_policy(alpha, TypeReducer::KarnikMendel, policy);
+                system.nan_input = NanInput::Error;
+                let mut plan = system.compile().expect("valid");
+                plan.set_sparse(sparse);
+                plan
+            };
+            let run = |plan: &Plan, inputs: &[f64]| {
+                let mut scratch = Scratch::new(plan);
+                scratch.set_recording(recording);
+                let mut out = [0.0];
+                (plan.try_eval(inputs, &mut scratch, &mut out), out[0])
+            };
+            let case = format!("alpha {alpha:?}, sparse {sparse}, recording {recording}");
+            let refusing = build(OutOfRange::Error);
+            let (result, y) = run(&refusing, &[5.0, f64::NAN]);
+            let expected = EvalError::OutOfRange {
+                input: 0,
+                value: 5.0,
+            };
+            assert_eq!(result, Err(expected), "{case}");
+            assert!(y.is_nan(), "{case}");
+            let (result, _) = run(&refusing, &[0.2, -3.0]);
+            let expected = EvalError::OutOfRange {
+                input: 1,
+                value: -3.0,
+            };
+            assert_eq!(result, Err(expected), "{case}");
+            let (result, _) = run(&refusing, &[f64::NAN, 5.0]);
+            assert_eq!(result, Err(EvalError::NanInput { input: 0 }), "{case}");
+            let clamping = build(OutOfRange::Clamp);
+            let (clamped, y) = run(&clamping, &[5.0, -0.3]);
+            let (at_end, y_end) = run(&clamping, &[1.0, -0.3]);
+            assert!(clamped.is_ok() && at_end.is_ok(), "{case}");
+            assert_eq!(y.to_bits(), y_end.to_bits(), "{case}");
+        }
+    }
 }
 
 #[test]

@@ -330,6 +330,7 @@ impl Compiler {
             sparse,
             sparse_on: true,
             table: None,
+            window: None,
             kind: system.kind(),
             nan_input: system.nan_input,
             inputs,
@@ -362,6 +363,13 @@ impl Compiler {
                 .is_some_and(|sparse| !sparse.pays(&plan.inputs, &plan.input_terms))
         {
             plan.sparse = None;
+        }
+        // The window kernel runs where the table kernels do (sparse activation on).
+        if plan.sparse.is_some() {
+            let table = plan.table.as_ref();
+            plan.window = table
+                .and_then(|t| t.window_kernel(&plan))
+                .map(alloc::boxed::Box::new);
         }
         Ok(plan)
     }

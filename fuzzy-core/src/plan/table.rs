@@ -10,6 +10,7 @@
 
 mod pair;
 mod shapes;
+mod window;
 
 use super::grade::{upper_grade, SlotGrade};
 use super::*;
@@ -18,6 +19,7 @@ use crate::norm::TNorm;
 use crate::select::{trapezoid_select, triangle_select};
 use alloc::vec;
 use shapes::AxisShapes;
+pub(crate) use window::WindowKernel;
 
 /// Most inputs a table is built for (the odometer lives on the stack).
 const MAX_INPUTS: usize = 8;

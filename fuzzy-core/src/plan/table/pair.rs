@@ -75,7 +75,8 @@ impl Plan {
 
     /// The only output of a two-input table, computed in registers without recording, or
     /// `None` when the pair kernel does not cover the plan (see [`Scratch::set_recording`]).
-    #[inline]
+    /// Not inlined: inlined into the general entry, its code came out slower.
+    #[inline(never)]
     pub(in crate::plan) fn eval_pair(&self, table: &Table, scratch: &mut Scratch) -> Option<f64> {
         let pair = table.pair.as_ref()?;
         let and = self.blocks[table.block as usize].and;
@@ -208,7 +209,7 @@ fn pair_sums(
 /// The shapes of a pair whose two axes are both `pairwise`: their two-term windows hold
 /// every fired cell.
 #[inline(always)]
-fn windows(pair: &[Axis; 2]) -> Option<[&AxisShapes; 2]> {
+pub(super) fn windows(pair: &[Axis; 2]) -> Option<[&AxisShapes; 2]> {
     match pair {
         [Axis {
             shapes: Some(first),
