@@ -94,6 +94,9 @@ pub struct Plan {
     /// The type-1 window kernel of `table`, when it has one: [`Plan::try_eval`]'s own
     /// entry for it (with sparse activation on, as the table kernels).
     pub(crate) window: Option<alloc::boxed::Box<table::WindowKernel>>,
+    /// True when [`Plan::try_eval`] tries the pair kernels' entry first (the table has a
+    /// pair kernel and the table kernels run).
+    pub(crate) pair_entry: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -521,6 +524,7 @@ impl Plan {
     /// # Errors
     /// See [`EvalError`]. On error, outputs that were computed are written; the others are
     /// NaN.
+    #[inline]
     pub fn try_eval(
         &self,
         inputs: &[f64],
@@ -533,10 +537,17 @@ impl Plan {
                 outputs: self.outputs.len(),
             });
         }
-        // The type-1 window kernel has an entry of its own, taken before the general entry
-        // sets up.
-        if let (Some(kernel), true, false) = (&self.window, self.sparse_on, scratch.recording) {
-            return self.eval_window(kernel, inputs, scratch, outputs);
+        // The kernels of two-input tables have entries of their own, taken before the
+        // general entry sets up (with sparse activation on, as the table kernels).
+        if self.sparse_on && !scratch.recording {
+            if let Some(kernel) = &self.window {
+                return self.eval_window(kernel, inputs, scratch, outputs);
+            }
+            if let (Some(table), true) = (&self.table, self.pair_entry) {
+                if let Some(result) = self.eval_pair_entry(table, inputs, scratch, outputs) {
+                    return result;
+                }
+            }
         }
         self.eval_general(inputs, scratch, outputs)
     }
@@ -573,13 +584,6 @@ impl Plan {
                         scratch.mu_hi[slot as usize] = grade.upper;
                     }
                 }
-            }
-        }
-        if let (Some(table), false) = (table, scratch.recording) {
-            if let Some(y) = self.eval_pair(table, scratch) {
-                let mut result = Ok(());
-                self.publish_y(0, y, scratch, outputs, &mut result);
-                return result;
             }
         }
         let mut fused = None;

@@ -331,6 +331,7 @@ impl Compiler {
             sparse_on: true,
             table: None,
             window: None,
+            pair_entry: false,
             kind: system.kind(),
             nan_input: system.nan_input,
             inputs,
@@ -364,12 +365,13 @@ impl Compiler {
         {
             plan.sparse = None;
         }
-        // The window kernel runs where the table kernels do (sparse activation on).
+        // The pair kernels' entries run where the table kernels do (sparse activation on).
         if plan.sparse.is_some() {
             let table = plan.table.as_ref();
             plan.window = table
                 .and_then(|t| t.window_kernel(&plan))
                 .map(alloc::boxed::Box::new);
+            plan.pair_entry = plan.table.as_ref().is_some_and(|t| t.has_pair_kernel());
         }
         Ok(plan)
     }

@@ -73,20 +73,48 @@ impl Plan {
         fused.map(|_| (sum_w, sum_wz))
     }
 
+    /// [`Plan::try_eval`] (lengths checked, not recording) by the pair kernels: the two
+    /// inputs admitted in order and kept in registers, then [`Plan::eval_pair`]. `None`
+    /// where the pair kernel does not cover the plan or the point (the general entry then
+    /// starts over).
+    #[inline(never)]
+    pub(in crate::plan) fn eval_pair_entry(
+        &self,
+        table: &Table,
+        inputs: &[f64],
+        scratch: &mut Scratch,
+        outputs: &mut [f64],
+    ) -> Option<core::result::Result<(), EvalError>> {
+        let mut x = [0.0; 2];
+        for (input_idx, (plan, &value)) in self.inputs.iter().zip(inputs).enumerate() {
+            let v = plan.admit(value);
+            if v.is_nan() {
+                return Some(self.refuse(input_idx, value, outputs));
+            }
+            x[input_idx % 2] = v;
+        }
+        let y = self.eval_pair(table, &x, scratch)?;
+        let mut result = Ok(());
+        self.publish_y(0, y, scratch, outputs, &mut result);
+        Some(result)
+    }
+
     /// The only output of a two-input table, computed in registers without recording, or
     /// `None` when the pair kernel does not cover the plan (see [`Scratch::set_recording`]).
-    /// Not inlined: inlined into the general entry, its code came out slower.
-    #[inline(never)]
-    pub(in crate::plan) fn eval_pair(&self, table: &Table, scratch: &mut Scratch) -> Option<f64> {
+    #[inline(always)]
+    pub(in crate::plan) fn eval_pair(
+        &self,
+        table: &Table,
+        x: &[f64; 2],
+        scratch: &mut Scratch,
+    ) -> Option<f64> {
         let pair = table.pair.as_ref()?;
         let and = self.blocks[table.block as usize].and;
         if let Some(value) = &table.fused {
             let (sum_w, sum_wz) = match and {
-                TNorm::Product => pair_sums(table, pair, value, self, scratch, |a, b| a * b),
-                TNorm::Minimum => {
-                    pair_sums(table, pair, value, self, scratch, crate::norm::min_nan)
-                }
-                and => pair_sums(table, pair, value, self, scratch, |a, b| and.apply(a, b)),
+                TNorm::Product => pair_sums(table, pair, value, self, x, |a, b| a * b),
+                TNorm::Minimum => pair_sums(table, pair, value, self, x, crate::norm::min_nan),
+                and => pair_sums(table, pair, value, self, x, |a, b| and.apply(a, b)),
             };
             let weighted_sum = table.weighted[0].as_ref().is_some_and(|w| w.weighted_sum);
             let reduced = super::infer::finish_weighted(sum_w, sum_wz, weighted_sum);
@@ -101,17 +129,18 @@ impl Plan {
             return None;
         }
         match and {
-            TNorm::Product => pair_cos(table, pair, cos, *reducer, self, scratch, |a, b| a * b),
+            TNorm::Product => pair_cos(table, pair, cos, *reducer, self, x, scratch, |a, b| a * b),
             TNorm::Minimum => pair_cos(
                 table,
                 pair,
                 cos,
                 *reducer,
                 self,
+                x,
                 scratch,
                 crate::norm::min_nan,
             ),
-            and => pair_cos(table, pair, cos, *reducer, self, scratch, |a, b| {
+            and => pair_cos(table, pair, cos, *reducer, self, x, scratch, |a, b| {
                 and.apply(a, b)
             }),
         }
@@ -170,18 +199,18 @@ fn pair_sums(
     pair: &[Axis; 2],
     value: &[f64],
     plan: &Plan,
-    scratch: &Scratch,
+    x: &[f64],
     and: impl Fn(f64, f64) -> f64,
 ) -> (f64, f64) {
     if let (Some(shapes), true) = (windows(pair), table.finite_values) {
-        return window_sums(table, pair, shapes, value, &scratch.x, and);
+        return window_sums(table, pair, shapes, value, x, and);
     }
     let PairGrades {
         hi: mu,
         first,
         last,
         ..
-    } = pair_grades(plan, pair, &scratch.x);
+    } = pair_grades(plan, pair, x);
     let (outer, inner) = (table.nest[0] as usize, table.nest[1] as usize);
     let (s_outer, s_inner) = (table.stride[outer] as usize, table.stride[inner] as usize);
     let (mut sum_w, mut sum_wz) = (0.0, 0.0);
@@ -421,12 +450,14 @@ fn general_cells(
 /// Centre-of-sets type reduction over a pair's fired cells: the points `center_of_sets`
 /// in infer.rs keeps (upper strength not 0), in the same sorted orders.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)] // the pieces eval_pair has already unpacked
 fn pair_cos(
     table: &Table,
     pair: &[Axis; 2],
     cos: &CosTable,
     reducer: TypeReducer,
     plan: &Plan,
+    x: &[f64; 2],
     scratch: &mut Scratch,
     and: impl Fn(f64, f64) -> f64,
 ) -> Option<f64> {
@@ -439,8 +470,8 @@ fn pair_cos(
     };
     // Windows hold unfired cells too, which only `cos.windows` knows how to skip.
     let any_fired = match windows(pair).filter(|_| !cos.windows.is_empty()) {
-        Some(shapes) => window_cells(table, pair, shapes, &scratch.x, &and, &mut fired),
-        None => general_cells(table, pair, plan, &scratch.x, &and, &mut fired)?,
+        Some(shapes) => window_cells(table, pair, shapes, x, &and, &mut fired),
+        None => general_cells(table, pair, plan, x, &and, &mut fired)?,
     };
     // Borrowed, not moved: a copy of the arrays would read them back right after their
     // piecewise stores, which stalls the loads.
