@@ -956,7 +956,7 @@ impl Plan {
             }
             for (output_idx, output) in self.outputs.iter().enumerate() {
                 if matches!(scratch.kernels[output_idx], OutputKernel::PerPoint) {
-                    scratch.y[output_idx][l] = self.infer(output, &mut scratch.scalar).y;
+                    scratch.y[output_idx][l] = self.infer(output_idx, output, &mut scratch.scalar);
                 }
             }
         }

@@ -573,34 +573,21 @@ impl Plan {
         }
         let mut result = Ok(());
         for (output_idx, output) in self.outputs.iter().enumerate() {
-            let reduced = match (sparse, table) {
+            // Each writes its reduction into `scratch.reduced[output_idx]` and returns `y`.
+            let y = match (sparse, table) {
                 (Some(tables), Some(table)) => {
                     self.infer_table(output_idx, output, table, tables, fused, scratch)
                 }
                 (Some(tables), None) => self.infer_sparse(output_idx, output, tables, scratch),
-                (None, _) => self.infer(output, scratch),
+                (None, _) => self.infer(output_idx, output, scratch),
             };
-            self.publish(output_idx, reduced, scratch, outputs, &mut result);
+            self.publish_y(output_idx, y, scratch, outputs, &mut result);
         }
         result
     }
 
-    /// Writes an output from its reduction: the no-fire policy, the range lock, and
-    /// `previous`; the first refusal goes to `result`.
-    #[inline(always)]
-    fn publish(
-        &self,
-        output_idx: usize,
-        reduced: Reduced,
-        scratch: &mut Scratch,
-        outputs: &mut [f64],
-        result: &mut core::result::Result<(), EvalError>,
-    ) {
-        scratch.reduced[output_idx] = reduced;
-        self.publish_y(output_idx, reduced.y, scratch, outputs, result);
-    }
-
-    /// [`Plan::publish`] of an output whose reduction is already in `scratch.reduced`.
+    /// Writes an output from the `y` of its reduction (already in `scratch.reduced`): the
+    /// no-fire policy, the range lock, and `previous`; the first refusal goes to `result`.
     #[inline(always)]
     fn publish_y(
         &self,

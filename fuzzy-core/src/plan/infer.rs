@@ -8,21 +8,31 @@ use crate::defuzz;
 use crate::reduce::SortedFirings;
 
 impl Plan {
-    /// Infers one output from the firing strengths.
-    pub(crate) fn infer(&self, output: &OutputPlan, scratch: &mut Scratch) -> Reduced {
+    /// Infers one output from the firing strengths into `scratch.reduced[output_idx]`,
+    /// returning its `y`: a float comes back in a register, where a returned `Reduced`
+    /// goes through memory and its piecewise stores stall the copy that reads them back.
+    pub(crate) fn infer(
+        &self,
+        output_idx: usize,
+        output: &OutputPlan,
+        scratch: &mut Scratch,
+    ) -> f64 {
         let links = &self.links[output.links.start as usize..output.links.end as usize];
         match &output.kind {
-            OutputKind::MamdaniExact(exact) => Reduced::point(exact.defuzzify(
-                (output.min, output.max),
-                links.iter().map(|link| {
-                    (
-                        link.term,
-                        scratch.w_hi[link.rule as usize],
-                        link.implication,
-                    )
-                }),
-                &mut scratch.exact,
-            )),
+            OutputKind::MamdaniExact(exact) => {
+                let y = exact.defuzzify(
+                    (output.min, output.max),
+                    links.iter().map(|link| {
+                        (
+                            link.term,
+                            scratch.w_hi[link.rule as usize],
+                            link.implication,
+                        )
+                    }),
+                    &mut scratch.exact,
+                );
+                scratch.set_point(output_idx, y)
+            }
             OutputKind::Mamdani {
                 defuzzifier,
                 points,
@@ -79,7 +89,7 @@ impl Plan {
                     }
                 }
                 if !fired {
-                    return nan_reduced();
+                    return scratch.set_point(output_idx, f64::NAN);
                 }
                 let (lo, hi) = if !window {
                     (0, n)
@@ -148,20 +158,26 @@ impl Plan {
                     }
                 }
                 match self.kind {
-                    SystemType::Type1 => Reduced::point(defuzz::defuzzify(
-                        *defuzzifier,
-                        *points,
-                        &xs[lo..hi],
-                        &agg_hi[lo..hi],
-                    )),
-                    SystemType::Interval2 => reducer.reduce(&SortedFirings {
-                        left_c: xs,
-                        left_lo: agg_lo,
-                        left_hi: agg_hi,
-                        right_c: xs,
-                        right_lo: agg_lo,
-                        right_hi: agg_hi,
-                    }),
+                    SystemType::Type1 => {
+                        let y =
+                            defuzz::defuzzify(*defuzzifier, *points, &xs[lo..hi], &agg_hi[lo..hi]);
+                        scratch.set_point(output_idx, y)
+                    }
+                    SystemType::Interval2 => {
+                        let out = &mut scratch.reduced[output_idx];
+                        reducer.reduce_into(
+                            &SortedFirings {
+                                left_c: xs,
+                                left_lo: agg_lo,
+                                left_hi: agg_hi,
+                                right_c: xs,
+                                right_lo: agg_lo,
+                                right_hi: agg_hi,
+                            },
+                            out,
+                        );
+                        out.y
+                    }
                 }
             }
             OutputKind::Sugeno {
@@ -175,16 +191,18 @@ impl Plan {
                 SystemType::Type1 => {
                     let (x, outputs, stack) =
                         (&scratch.x, &scratch.previous, &mut scratch.formula_stack);
-                    self.weighted(
+                    let y = self.weighted(
                         links,
                         *grouping,
                         *weighted_sum,
                         scratch.w_hi.as_slice(),
                         &mut scratch.group_hi,
                         |term, degree| consequents[term].value(x, outputs, degree, stack).lower,
-                    )
+                    );
+                    scratch.set_point(output_idx, y)
                 }
                 SystemType::Interval2 => self.center_of_sets(
+                    output_idx,
                     links,
                     *grouping,
                     consequents,
@@ -200,14 +218,15 @@ impl Plan {
             } => {
                 // The inverse at the strength: each rule's crisp conclusion (fuzzylite's
                 // `Term::tsukamoto`). With grouping, one strength per term.
-                self.weighted(
+                let y = self.weighted(
                     links,
                     *grouping,
                     *weighted_sum,
                     scratch.w_hi.as_slice(),
                     &mut scratch.group_hi,
                     |term, w| sets[term].tsukamoto(w),
-                )
+                );
+                scratch.set_point(output_idx, y)
             }
         }
     }
@@ -224,7 +243,7 @@ impl Plan {
         w: &[f64],
         groups: &mut [f64],
         mut value: impl FnMut(usize, f64) -> f64,
-    ) -> Reduced {
+    ) -> f64 {
         let mut sum_w = 0.0;
         let mut sum_wz = 0.0;
         if let Some(s) = grouping {
@@ -260,19 +279,22 @@ impl Plan {
                 }
             }
         }
-        finish_weighted(sum_w, sum_wz, weighted_sum)
+        weighted_y(sum_w, sum_wz, weighted_sum)
     }
 
-    /// Centre-of-sets type reduction of an IT2 Sugeno output.
+    /// Centre-of-sets type reduction of an IT2 Sugeno output into
+    /// `scratch.reduced[output_idx]`; returns its `y`.
+    #[allow(clippy::too_many_arguments)]
     fn center_of_sets(
         &self,
+        output_idx: usize,
         links: &[Link],
         grouping: Option<SNorm>,
         consequents: &[Consequent],
         reducer: TypeReducer,
         orders: Option<&(Range<u32>, Range<u32>)>,
         scratch: &mut Scratch,
-    ) -> Reduced {
+    ) -> f64 {
         // Points: one per term when grouped, else one per link. Gather their firing
         // intervals and consequent intervals.
         let n = if let Some(s) = grouping {
@@ -316,16 +338,16 @@ impl Plan {
             links.len()
         };
         if !scratch.agg_hi[..n].iter().any(|&w| w > 0.0) {
-            return nan_reduced();
+            return scratch.set_point(output_idx, f64::NAN);
         }
         // The point reducers need no sorting: their sums run in point order.
-        if let Some(reduced) = reducer.reduce_unsorted(
+        if let Some(y) = reducer.unsorted_y(
             &scratch.c_lo[..n],
             &scratch.c_hi[..n],
             &scratch.agg_lo[..n],
             &scratch.agg_hi[..n],
         ) {
-            return reduced;
+            return scratch.set_point(output_idx, y);
         }
         let (left, right): (&[u32], &[u32]) = match orders {
             Some((left, right)) => (
@@ -365,15 +387,20 @@ impl Plan {
             [right_c, right_lo, right_hi],
             kept_right,
         );
-        let reduced = reducer.reduce(&SortedFirings {
-            left_c: &left_c[..m],
-            left_lo: &left_lo[..m],
-            left_hi: &left_hi[..m],
-            right_c: &right_c[..m],
-            right_lo: &right_lo[..m],
-            right_hi: &right_hi[..m],
-        });
-        full_switches(reduced, &kept_left[..m], &kept_right[..m])
+        let out = &mut scratch.reduced[output_idx];
+        reducer.reduce_into(
+            &SortedFirings {
+                left_c: &left_c[..m],
+                left_lo: &left_lo[..m],
+                left_hi: &left_hi[..m],
+                right_c: &right_c[..m],
+                right_lo: &right_lo[..m],
+                right_hi: &right_hi[..m],
+            },
+            out,
+        );
+        full_switches_in_place(out, &kept_left[..m], &kept_right[..m]);
+        out.y
     }
 }
 
@@ -406,18 +433,8 @@ fn gather(
     m
 }
 
-/// A reduction over kept points with its switch points as indices of all the points.
-#[inline]
-pub(super) fn full_switches(
-    mut reduced: Reduced,
-    kept_left: &[u32],
-    kept_right: &[u32],
-) -> Reduced {
-    full_switches_in_place(&mut reduced, kept_left, kept_right);
-    reduced
-}
-
-/// [`full_switches`] in place.
+/// Turns the switch points of a reduction over kept points into indices of all the
+/// points.
 #[inline]
 pub(super) fn full_switches_in_place(reduced: &mut Reduced, kept_left: &[u32], kept_right: &[u32]) {
     if let Some(&l) = kept_left.get(reduced.l as usize) {
@@ -516,12 +533,23 @@ fn aggregate(aggregation: SNorm, implication: TNorm, w: f64, set: &[f64], agg: &
     }
 }
 
+/// The reduction of a weighted average or sum (see [`weighted_y`]).
 #[inline]
 pub(super) fn finish_weighted(sum_w: f64, sum_wz: f64, weighted_sum: bool) -> Reduced {
+    Reduced::point(weighted_y(sum_w, sum_wz, weighted_sum))
+}
+
+/// A weighted average `sum_wz / sum_w`, or the sum `sum_wz`; NaN when nothing fired.
+#[inline]
+pub(super) fn weighted_y(sum_w: f64, sum_wz: f64, weighted_sum: bool) -> f64 {
     if !(sum_w > 0.0) {
-        return nan_reduced();
+        return f64::NAN;
     }
-    Reduced::point(if weighted_sum { sum_wz } else { sum_wz / sum_w })
+    if weighted_sum {
+        sum_wz
+    } else {
+        sum_wz / sum_w
+    }
 }
 
 #[inline]

@@ -155,6 +155,13 @@ impl Scratch {
         self.reduced[output]
     }
 
+    /// Records `y` as the reduction of a type-1 (or point-reduced) output; returns it.
+    #[inline]
+    pub(crate) fn set_point(&mut self, output_idx: usize, y: f64) -> f64 {
+        self.reduced[output_idx] = Reduced::point(y);
+        y
+    }
+
     /// Forgets previous outputs (for `NoFire::Previous`).
     pub fn reset(&mut self) {
         self.previous.fill(f64::NAN);

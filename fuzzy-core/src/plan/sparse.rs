@@ -2,7 +2,7 @@
 
 //! Sparse activation: the terms that can be non-zero at x, and the rules made of them.
 
-use super::infer::finish_weighted;
+use super::infer::weighted_y;
 use super::*;
 use alloc::vec;
 
@@ -164,14 +164,15 @@ impl Plan {
 
     /// [`Plan::infer`] after [`Plan::fire_sparse`]: type-1 weighted averages visit the
     /// fired rules only (in rule order, so the sums are the dense path's); other outputs
-    /// read every strength, the unfired ones being 0.
+    /// read every strength, the unfired ones being 0. Writes `scratch.reduced[output_idx]`
+    /// and returns its `y`.
     pub(super) fn infer_sparse(
         &self,
         output_idx: usize,
         output: &OutputPlan,
         tables: &Sparse,
         scratch: &mut Scratch,
-    ) -> Reduced {
+    ) -> f64 {
         match &output.kind {
             OutputKind::Sugeno {
                 weighted_sum,
@@ -201,9 +202,9 @@ impl Plan {
                         }
                     }
                 }
-                finish_weighted(sum_w, sum_wz, *weighted_sum)
+                scratch.set_point(output_idx, weighted_y(sum_w, sum_wz, *weighted_sum))
             }
-            _ => self.infer(output, scratch),
+            _ => self.infer(output_idx, output, scratch),
         }
     }
 }

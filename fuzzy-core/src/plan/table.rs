@@ -620,7 +620,7 @@ impl Plan {
     }
 
     /// A type-1 weighted average over the rules `fire_table` fired, in rule order, as
-    /// `weighted` in infer.rs.
+    /// `weighted` in infer.rs; into `scratch.reduced[output_idx]`, returning its `y`.
     pub(super) fn infer_table(
         &self,
         output_idx: usize,
@@ -629,9 +629,10 @@ impl Plan {
         tables: &Sparse,
         fused: Option<(f64, f64)>,
         scratch: &mut Scratch,
-    ) -> Reduced {
+    ) -> f64 {
         if let (0, Some((sum_w, sum_wz)), Some(fast)) = (output_idx, fused, &table.weighted[0]) {
-            return super::infer::finish_weighted(sum_w, sum_wz, fast.weighted_sum);
+            let y = super::infer::weighted_y(sum_w, sum_wz, fast.weighted_sum);
+            return scratch.set_point(output_idx, y);
         }
         let Some(fast) = &table.weighted[output_idx] else {
             return self.infer_sparse(output_idx, output, tables, scratch);
@@ -645,6 +646,7 @@ impl Plan {
                 sum_wz += g * fast.value[(rule_idx - table.first_rule) as usize];
             }
         }
-        super::infer::finish_weighted(sum_w, sum_wz, fast.weighted_sum)
+        let y = super::infer::weighted_y(sum_w, sum_wz, fast.weighted_sum);
+        scratch.set_point(output_idx, y)
     }
 }
