@@ -49,7 +49,7 @@ pub struct Plan {
     /// Indexed by slot (input terms flattened, input by input).
     pub(crate) input_terms: Vec<IntervalMf>,
     /// Indexed by slot: how [`Plan::grade`] evaluates the term.
-    pub(crate) slot_grades: Vec<grade::SlotGrade>,
+    pub(crate) slot_grades: Vec<grade::SlotKernel>,
     /// Postfix programs of all rules, concatenated.
     pub(crate) ops: Vec<Op>,
     /// Indexed by rule (all blocks, in order).

@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::mf::Shape;
-use crate::select::{slopes, trapezoid_select, triangle_select, Slopes};
+use crate::select::{slopes, Slopes};
 
 /// How [`Plan::grade`] evaluates the term of a slot.
 #[derive(Clone, Copy, Debug)]
@@ -29,15 +29,98 @@ pub(crate) enum SlotGrade {
     General,
 }
 
-/// The [`SlotGrade`] of every slot.
-pub(super) fn slot_grades(kind: SystemType, input_terms: &[IntervalMf]) -> Vec<SlotGrade> {
+/// How [`Plan::grade`] evaluates the term of a slot: type-1 triangles and trapezoids with
+/// finite feet by one branch-free kernel (a triangle is the trapezoid `[a, b, b, c]`), the
+/// rest, and every term of an IT2 plan, by [`IntervalMf::eval`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SlotKernel {
+    kernel: Kernel,
+    /// The feet `a`, `d` and the left end of the plateau `b` of the upper function.
+    a: f64,
+    b: f64,
+    d: f64,
+    /// Indexed by side (0 rising, 1 falling): the side's numerator is
+    /// `sign[k] * x + offset[k]`, which is `x - a` and `d - x` exactly (`x + (-a)` is
+    /// `x - a` in IEEE arithmetic, and `1 * x`, `-1 * x` are exact). Arrays read by index,
+    /// not selects, which the compiler turns into branches.
+    sign: [f64; 2],
+    offset: [f64; 2],
+    /// Widths of the rising and falling sides, or their exact reciprocals for
+    /// [`Kernel::Multiply`] (see [`Slopes`]).
+    widths: [f64; 2],
+    height: f64,
+}
+
+/// Which arithmetic a [`SlotKernel`] runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kernel {
+    /// `finite_trapezoid`, dividing by the widths.
+    Divide,
+    /// `finite_trapezoid`, multiplying by the reciprocals.
+    Multiply,
+    /// [`IntervalMf::eval`] (of the upper function alone in type-1 plans).
+    General,
+}
+
+/// The [`SlotKernel`] of every slot.
+pub(super) fn slot_grades(kind: SystemType, input_terms: &[IntervalMf]) -> Vec<SlotKernel> {
     input_terms
         .iter()
         .map(|mf| match kind {
-            SystemType::Type1 => upper_grade(mf),
-            SystemType::Interval2 => SlotGrade::General,
+            SystemType::Type1 => slot_kernel(upper_grade(mf)),
+            SystemType::Interval2 => slot_kernel(SlotGrade::General),
         })
         .collect()
+}
+
+/// The [`SlotKernel`] of a term's upper shape. Infinite feet (`a = -inf` or `d = inf`)
+/// are shoulders, which `finite_trapezoid` leaves out, so they take the general path.
+fn slot_kernel(grade: SlotGrade) -> SlotKernel {
+    let general = SlotKernel {
+        kernel: Kernel::General,
+        a: 0.0,
+        b: 0.0,
+        d: 0.0,
+        sign: [1.0, -1.0],
+        offset: [0.0; 2],
+        widths: [1.0; 2],
+        height: 0.0,
+    };
+    let ([a, b, c, d], height, slopes) = match grade {
+        SlotGrade::Triangle {
+            a,
+            b,
+            c,
+            height,
+            slopes,
+        } => ([a, b, b, c], height, slopes),
+        SlotGrade::Trapezoid {
+            a,
+            b,
+            c,
+            d,
+            height,
+            slopes,
+        } => ([a, b, c, d], height, slopes),
+        SlotGrade::General => return general,
+    };
+    if !(a.is_finite() && d.is_finite()) {
+        return general;
+    }
+    let (kernel, widths) = match slopes {
+        Some(reciprocals) => (Kernel::Multiply, reciprocals),
+        None => (Kernel::Divide, [b - a, d - c]),
+    };
+    SlotKernel {
+        kernel,
+        a,
+        b,
+        d,
+        offset: [-a, d],
+        widths,
+        height,
+        ..general
+    }
 }
 
 /// The [`SlotGrade`] of a term's upper function.
@@ -66,32 +149,221 @@ pub(super) fn upper_grade(mf: &IntervalMf) -> SlotGrade {
 impl Plan {
     /// The grade of the term in `slot` at `x` (type-1 systems evaluate the upper function
     /// only, as `height * shape`, which is [`crate::Mf::eval`]).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn grade(&self, slot: usize, x: f64) -> Interval {
-        let mf = &self.input_terms[slot];
-        if self.kind == SystemType::Interval2 {
-            return mf.eval(x);
-        }
-        // The selects assume a number (NaN takes `eval_shape`'s NaN rule).
-        let g = match &self.slot_grades[slot] {
-            _ if x.is_nan() => mf.eval_upper(x),
-            &SlotGrade::Triangle {
-                a,
-                b,
-                c,
-                height,
-                slopes,
-            } => height * triangle_select(a, b, c, slopes, x),
-            &SlotGrade::Trapezoid {
-                a,
-                b,
-                c,
-                d,
-                height,
-                slopes,
-            } => height * trapezoid_select(a, b, c, d, slopes, x),
-            SlotGrade::General => mf.eval_upper(x),
+        let slot_kernel = &self.slot_grades[slot];
+        // The kernels assume a number (NaN takes `eval_shape`'s NaN rule).
+        let unit = match slot_kernel.kernel {
+            _ if x.is_nan() => return self.grade_general(slot, x),
+            Kernel::Divide => finite_trapezoid::<false>(slot_kernel, x),
+            Kernel::Multiply => finite_trapezoid::<true>(slot_kernel, x),
+            Kernel::General => return self.grade_general(slot, x),
         };
-        Interval::point(g)
+        Interval::point(slot_kernel.height * unit)
+    }
+
+    /// [`Plan::grade`] by the term's own evaluation, out of line so that the kernels inline.
+    #[inline(never)]
+    fn grade_general(&self, slot: usize, x: f64) -> Interval {
+        let mf = &self.input_terms[slot];
+        match self.kind {
+            SystemType::Type1 => Interval::point(mf.eval_upper(x)),
+            SystemType::Interval2 => mf.eval(x),
+        }
+    }
+}
+
+/// `mf.rs`'s unit trapezoid `[a, b, c, d]` at a non-NaN `x`, for finite `a` and `d` (no
+/// infinite shoulder), without branches: which side of the peak x falls on is a coin toss
+/// at every evaluation.
+///
+/// Left of `b` it is the rising side's `(x - a) / (b - a)`, from `b` on the falling side's
+/// `(d - x) / (d - c)` (or the numerators times the exact reciprocals when `RECIPROCAL`),
+/// capped at 1, and 0 outside `[a, d]`. The cap is `mf.rs`'s plateau: rounding is
+/// monotone, so the rising side is at most 1 left of `b` (`fl(x - a) <= fl(b - a)`), and
+/// the falling side is at least 1 up to `c` (`fl(d - x) >= fl(d - c)`, and NaN or inf for
+/// a vertical edge `c == d`, which the cap turns into 1) and at most 1 past it. `mf.rs`'s
+/// triangle is the trapezoid with `c == b`: it is 1 at `x == b` either way.
+#[inline(always)]
+fn finite_trapezoid<const RECIPROCAL: bool>(slot_kernel: &SlotKernel, x: f64) -> f64 {
+    let k = usize::from(x >= slot_kernel.b);
+    let num = slot_kernel.sign[k] * x + slot_kernel.offset[k];
+    let width = slot_kernel.widths[k];
+    let v = if RECIPROCAL { num * width } else { num / width };
+    // NaN (a vertical falling edge at x) gives 1.
+    let v = if v < 1.0 { v } else { 1.0 };
+    // `|`, not `||`: no branch.
+    if (x < slot_kernel.a) | (x > slot_kernel.d) {
+        0.0
+    } else {
+        v
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mf::Mf;
+
+    /// The neighbours of `x` one ulp away (through zero and the infinities as the bits go).
+    fn around(x: f64) -> [f64; 3] {
+        let bits = x.to_bits();
+        [
+            f64::from_bits(bits.wrapping_sub(1)),
+            x,
+            f64::from_bits(bits.wrapping_add(1)),
+        ]
+    }
+
+    /// The kernels give `Mf::eval`'s bits at and around the corners, at signed zeros,
+    /// huge and infinite inputs, for triangles and trapezoids with vertical edges, spikes,
+    /// huge and subnormal widths and power-of-two widths (the reciprocal kernel).
+    #[test]
+    fn kernels_are_mf_eval_bit_for_bit() {
+        let shapes = [
+            Shape::Triangle {
+                a: 0.0,
+                b: 5.0,
+                c: 10.0,
+            },
+            Shape::Triangle {
+                a: 2.5,
+                b: 5.0,
+                c: 7.5,
+            },
+            Shape::Triangle {
+                a: 0.0,
+                b: 0.0,
+                c: 5.0,
+            },
+            Shape::Triangle {
+                a: 0.0,
+                b: 5.0,
+                c: 5.0,
+            },
+            Shape::Triangle {
+                a: 1.0,
+                b: 1.0,
+                c: 1.0,
+            },
+            Shape::Triangle {
+                a: -1.0,
+                b: 0.0,
+                c: 1.0,
+            },
+            Shape::Triangle {
+                a: -0.5,
+                b: 0.0,
+                c: 0.5,
+            },
+            Shape::Triangle {
+                a: -1e300,
+                b: 0.0,
+                c: 1e300,
+            },
+            Shape::Triangle {
+                a: -1e-310,
+                b: 0.0,
+                c: 1e-310,
+            },
+            Shape::Triangle {
+                a: f64::NEG_INFINITY,
+                b: 0.0,
+                c: 1.0,
+            },
+            Shape::Trapezoid {
+                a: 0.0,
+                b: 0.0,
+                c: 2.5,
+                d: 5.0,
+            },
+            Shape::Trapezoid {
+                a: 5.0,
+                b: 7.5,
+                c: 10.0,
+                d: 10.0,
+            },
+            Shape::Trapezoid {
+                a: 0.0,
+                b: 0.0,
+                c: 10.0,
+                d: 10.0,
+            },
+            Shape::Trapezoid {
+                a: 0.1,
+                b: 0.2,
+                c: 0.3,
+                d: 0.7,
+            },
+            Shape::Trapezoid {
+                a: -2.0,
+                b: -1.0,
+                c: 1.0,
+                d: 2.0,
+            },
+            Shape::Trapezoid {
+                a: -1.0,
+                b: 0.0,
+                c: 0.0,
+                d: 1.0,
+            },
+            Shape::Trapezoid {
+                a: 3.0,
+                b: 3.0,
+                c: 3.0,
+                d: 3.0,
+            },
+            Shape::Trapezoid {
+                a: 0.0,
+                b: 1.0,
+                c: 2.0,
+                d: f64::INFINITY,
+            },
+        ];
+        let mut inlined = 0;
+        for shape in shapes {
+            for height in [1.0, 0.7] {
+                let Ok(mf) = Mf::new(shape.clone()).and_then(|mf| mf.with_height(height)) else {
+                    continue;
+                };
+                let slot_kernel = slot_kernel(upper_grade(&IntervalMf::from_type1(mf.clone())));
+                let (a, b, c, d) = match shape {
+                    Shape::Triangle { a, b, c } => (a, b, b, c),
+                    Shape::Trapezoid { a, b, c, d } => (a, b, c, d),
+                    _ => unreachable!("only triangles and trapezoids above"),
+                };
+                if slot_kernel.kernel == Kernel::General {
+                    assert!(!(a.is_finite() && d.is_finite()), "{shape:?} inlines");
+                    continue;
+                }
+                inlined += 1;
+                let mut xs = vec![0.0, -0.0, f64::INFINITY, f64::NEG_INFINITY, f64::MAX];
+                xs.extend([-f64::MAX, 1e-300, -1e-300, 0.5 * (a + b), 0.5 * (c + d)]);
+                for corner in [a, b, c, d] {
+                    xs.extend(around(corner));
+                    xs.extend(around(-corner));
+                }
+                // The kernels assume a number (`Plan::grade` sends NaN elsewhere).
+                for x in xs.into_iter().filter(|x| !x.is_nan()) {
+                    let unit = match slot_kernel.kernel {
+                        Kernel::Divide => finite_trapezoid::<false>(&slot_kernel, x),
+                        Kernel::Multiply => finite_trapezoid::<true>(&slot_kernel, x),
+                        Kernel::General => unreachable!("skipped above"),
+                    };
+                    let got = slot_kernel.height * unit;
+                    let want = mf.eval(x);
+                    assert_eq!(
+                        got.to_bits(),
+                        want.to_bits(),
+                        "{shape:?} height {height} at {x:e}: {got:e}, want {want:e}"
+                    );
+                }
+            }
+        }
+        assert_eq!(
+            inlined,
+            2 * 16,
+            "every finite shape above is valid and inlined"
+        );
     }
 }
