@@ -53,36 +53,48 @@ impl Plan {
     /// which the interval computation repeats each operation on two equal operands: the
     /// upper grades alone give both ends, bit for bit (and `ordered_lower` keeps them).
     fn fire_block_type1(&self, block: &BlockPlan, scratch: &mut Scratch) {
-        for rule_idx in block.rules.start as usize..block.rules.end as usize {
-            let rule = &self.rules[rule_idx];
-            let w = rule.weight * self.rule_grade_type1(rule, block, scratch);
-            scratch.w_lo[rule_idx] = w;
-            scratch.w_hi[rule_idx] = w;
+        let range = block.rules.start as usize..block.rules.end as usize;
+        // Slices of the block's length, so that the loop checks no bounds but the slots'.
+        let rules = &self.rules[range.clone()];
+        let (mu, stack) = (scratch.mu_hi.as_slice(), scratch.stack_hi.as_mut_slice());
+        let w_lo = &mut scratch.w_lo[range.clone()];
+        let w_hi = &mut scratch.w_hi[range.clone()];
+        for ((rule, lo), hi) in rules.iter().zip(w_lo).zip(w_hi) {
+            let w = rule.weight * self.rule_grade_type1(rule, block, mu, stack);
+            *lo = w;
+            *hi = w;
         }
         if !matches!(block.activation, Activation::General) {
-            let range = block.rules.start as usize..block.rules.end as usize;
             activate(block.activation, range, scratch);
         }
     }
 
-    /// [`Plan::rule_grade`] on the upper grades only (type-1 plans).
+    /// [`Plan::rule_grade`] on the upper grades `mu` only (type-1 plans), with the
+    /// interpreter's `stack`.
     #[inline]
-    fn rule_grade_type1(&self, rule: &RulePlan, block: &BlockPlan, scratch: &mut Scratch) -> f64 {
-        let mu = &scratch.mu_hi;
+    fn rule_grade_type1(
+        &self,
+        rule: &RulePlan,
+        block: &BlockPlan,
+        mu: &[f64],
+        stack: &mut [f64],
+    ) -> f64 {
         if rule.chain {
             let slots = &self.rule_slots[rule.slots.start as usize..rule.slots.end as usize];
-            let Some((&first, rest)) = slots.split_first() else {
-                unreachable!("a chain loads at least one slot")
+            // The short chains without the fold's loop: one term, or `a and b`.
+            return match *slots {
+                [slot] => mu[slot as usize],
+                [a, b] => block.and.apply(mu[a as usize], mu[b as usize]),
+                [first, ref rest @ ..] => rest.iter().fold(mu[first as usize], |g, &slot| {
+                    block.and.apply(g, mu[slot as usize])
+                }),
+                [] => unreachable!("a chain loads at least one slot"),
             };
-            return rest.iter().fold(mu[first as usize], |g, &slot| {
-                block.and.apply(g, mu[slot as usize])
-            });
         }
         if let Some((a, b)) = rule.or_pair {
             return block.or.apply(mu[a as usize], mu[b as usize]);
         }
         let program = &self.ops[rule.ops.start as usize..rule.ops.end as usize];
-        let stack = &mut scratch.stack_hi;
         let mut top = 0usize;
         for &op in program {
             match op {
