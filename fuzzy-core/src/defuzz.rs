@@ -169,18 +169,13 @@ pub fn defuzzify(defuzzifier: Defuzzifier, points: SamplePoints, xs: &[f64], mu:
     // The set is empty when its grades sum to 0 (or NaN).
     let total = || Some(mu.iter().sum::<f64>()).filter(|&total| total > 0.0);
     match defuzzifier {
-        Defuzzifier::Centroid => {
-            // The centroid's own area says whether the set is empty: one pass, not two.
-            let (moment, area) = match points {
-                SamplePoints::Trapezoid => centroid_sums_trapezoid(xs, mu),
-                SamplePoints::Endpoints | SamplePoints::Midpoints => centroid_sums(xs, mu),
-            };
-            if area > 0.0 {
-                moment / area
-            } else {
-                f64::NAN
+        Defuzzifier::Centroid => match points {
+            SamplePoints::Trapezoid => {
+                let (moment, area) = centroid_sums_trapezoid(xs, mu);
+                centroid_of_sums(moment, area)
             }
-        }
+            SamplePoints::Endpoints | SamplePoints::Midpoints => sampled_centroid(xs, mu),
+        },
         Defuzzifier::Bisector => match (total(), points) {
             (None, _) => f64::NAN,
             (Some(total), SamplePoints::Endpoints | SamplePoints::Trapezoid) => {
@@ -198,6 +193,27 @@ pub fn defuzzify(defuzzifier: Defuzzifier, points: SamplePoints, xs: &[f64], mu:
             (Some(_), SamplePoints::Midpoints) => maxima_fuzzylite(defuzzifier, xs, mu),
         },
         Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum => f64::NAN,
+    }
+}
+
+/// [`defuzzify`]'s centroid of endpoint or midpoint samples, for callers that know the
+/// defuzzifier (no dispatch): `sum(x mu) / sum(mu)`, NaN for an empty set. Out of line:
+/// inlined into a large caller, the sums' loops come out worse.
+#[inline(never)]
+#[must_use]
+pub(crate) fn sampled_centroid(xs: &[f64], mu: &[f64]) -> f64 {
+    let (moment, area) = centroid_sums(xs, mu);
+    centroid_of_sums(moment, area)
+}
+
+/// `moment / area`, or NaN for an empty set: the centroid's own area says whether the set
+/// is empty (one pass over the samples, not two).
+#[inline]
+fn centroid_of_sums(moment: f64, area: f64) -> f64 {
+    if area > 0.0 {
+        moment / area
+    } else {
+        f64::NAN
     }
 }
 

@@ -159,8 +159,12 @@ impl Plan {
                 }
                 match self.kind {
                     SystemType::Type1 => {
-                        let y =
-                            defuzz::defuzzify(*defuzzifier, *points, &xs[lo..hi], &agg_hi[lo..hi]);
+                        let (xs, mu) = (&xs[lo..hi], &agg_hi[lo..hi]);
+                        let y = if window {
+                            defuzz::sampled_centroid(xs, mu)
+                        } else {
+                            defuzz::defuzzify(*defuzzifier, *points, xs, mu)
+                        };
                         scratch.set_point(output_idx, y)
                     }
                     SystemType::Interval2 => {
