@@ -53,46 +53,87 @@ impl Plan {
     /// which the interval computation repeats each operation on two equal operands: the
     /// upper grades alone give both ends, bit for bit (and `ordered_lower` keeps them).
     fn fire_block_type1(&self, block: &BlockPlan, scratch: &mut Scratch) {
+        // The usual pairs of norms get loops of their own, with the norms inlined rather
+        // than dispatched at every application (the same `apply`, so the same bits).
+        match (block.and, block.or) {
+            (TNorm::Minimum, SNorm::Maximum) => self.fire_rules_type1(
+                block,
+                scratch,
+                |a, b| TNorm::Minimum.apply(a, b),
+                |a, b| SNorm::Maximum.apply(a, b),
+            ),
+            (TNorm::Product, SNorm::Maximum) => self.fire_rules_type1(
+                block,
+                scratch,
+                |a, b| TNorm::Product.apply(a, b),
+                |a, b| SNorm::Maximum.apply(a, b),
+            ),
+            (TNorm::Product, SNorm::ProbabilisticSum) => self.fire_rules_type1(
+                block,
+                scratch,
+                |a, b| TNorm::Product.apply(a, b),
+                |a, b| SNorm::ProbabilisticSum.apply(a, b),
+            ),
+            (and, or) => self.fire_rules_type1(
+                block,
+                scratch,
+                |a, b| and.apply(a, b),
+                |a, b| or.apply(a, b),
+            ),
+        }
+        if !matches!(block.activation, Activation::General) {
+            let range = block.rules.start as usize..block.rules.end as usize;
+            activate(block.activation, range, scratch);
+        }
+    }
+
+    /// The strengths of a type-1 block's rules, with its norms `and` and `or`.
+    #[inline(always)]
+    fn fire_rules_type1(
+        &self,
+        block: &BlockPlan,
+        scratch: &mut Scratch,
+        and: impl Fn(f64, f64) -> f64 + Copy,
+        or: impl Fn(f64, f64) -> f64 + Copy,
+    ) {
         let range = block.rules.start as usize..block.rules.end as usize;
         // Slices of the block's length, so that the loop checks no bounds but the slots'.
         let rules = &self.rules[range.clone()];
         let (mu, stack) = (scratch.mu_hi.as_slice(), scratch.stack_hi.as_mut_slice());
         let w_lo = &mut scratch.w_lo[range.clone()];
-        let w_hi = &mut scratch.w_hi[range.clone()];
+        let w_hi = &mut scratch.w_hi[range];
         for ((rule, lo), hi) in rules.iter().zip(w_lo).zip(w_hi) {
-            let w = rule.weight * self.rule_grade_type1(rule, block, mu, stack);
+            let w = rule.weight * self.rule_grade_type1(rule, mu, stack, and, or);
             *lo = w;
             *hi = w;
-        }
-        if !matches!(block.activation, Activation::General) {
-            activate(block.activation, range, scratch);
         }
     }
 
     /// [`Plan::rule_grade`] on the upper grades `mu` only (type-1 plans), with the
-    /// interpreter's `stack`.
-    #[inline]
+    /// interpreter's `stack` and the block's norms.
+    #[inline(always)]
     fn rule_grade_type1(
         &self,
         rule: &RulePlan,
-        block: &BlockPlan,
         mu: &[f64],
         stack: &mut [f64],
+        and: impl Fn(f64, f64) -> f64,
+        or: impl Fn(f64, f64) -> f64,
     ) -> f64 {
         if rule.chain {
             let slots = &self.rule_slots[rule.slots.start as usize..rule.slots.end as usize];
             // The short chains without the fold's loop: one term, or `a and b`.
             return match *slots {
                 [slot] => mu[slot as usize],
-                [a, b] => block.and.apply(mu[a as usize], mu[b as usize]),
-                [first, ref rest @ ..] => rest.iter().fold(mu[first as usize], |g, &slot| {
-                    block.and.apply(g, mu[slot as usize])
-                }),
+                [a, b] => and(mu[a as usize], mu[b as usize]),
+                [first, ref rest @ ..] => rest
+                    .iter()
+                    .fold(mu[first as usize], |g, &slot| and(g, mu[slot as usize])),
                 [] => unreachable!("a chain loads at least one slot"),
             };
         }
         if let Some((a, b)) = rule.or_pair {
-            return block.or.apply(mu[a as usize], mu[b as usize]);
+            return or(mu[a as usize], mu[b as usize]);
         }
         let program = &self.ops[rule.ops.start as usize..rule.ops.end as usize];
         let mut top = 0usize;
@@ -107,11 +148,11 @@ impl Plan {
                 Op::Not => stack[top - 1] = 1.0 - stack[top - 1],
                 Op::And => {
                     top -= 1;
-                    stack[top - 1] = block.and.apply(stack[top - 1], stack[top]);
+                    stack[top - 1] = and(stack[top - 1], stack[top]);
                 }
                 Op::Or => {
                     top -= 1;
-                    stack[top - 1] = block.or.apply(stack[top - 1], stack[top]);
+                    stack[top - 1] = or(stack[top - 1], stack[top]);
                 }
             }
         }
