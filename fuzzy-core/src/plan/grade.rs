@@ -164,7 +164,7 @@ impl Plan {
 
     /// [`Plan::grade`] by the term's own evaluation, out of line so that the kernels inline.
     #[inline(never)]
-    fn grade_general(&self, slot: usize, x: f64) -> Interval {
+    pub(super) fn grade_general(&self, slot: usize, x: f64) -> Interval {
         let mf = &self.input_terms[slot];
         match self.kind {
             SystemType::Type1 => Interval::point(mf.eval_upper(x)),

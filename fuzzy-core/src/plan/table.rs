@@ -610,7 +610,7 @@ impl Plan {
                 height,
                 slopes,
             } => (trapezoid_select(a, b, c, d, slopes, x), height, grade.lower),
-            SlotGrade::General => return self.grade(slot, x),
+            SlotGrade::General => return self.grade_general(slot, x),
         };
         let upper = height * unit;
         match lower {
