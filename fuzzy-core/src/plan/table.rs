@@ -619,7 +619,7 @@ impl Plan {
                 height,
                 slopes,
             } => (trapezoid_select(a, b, c, d, slopes, x), height, grade.lower),
-            SlotGrade::General => return self.grade(slot, x),
+            SlotGrade::General => return self.grade_general(slot, x),
         };
         let upper = height * unit;
         match lower {
@@ -629,7 +629,7 @@ impl Plan {
     }
 
     /// A type-1 weighted average over the rules `fire_table` fired, in rule order, as
-    /// `weighted` in infer.rs.
+    /// `weighted` in infer.rs; into `scratch.reduced[output_idx]`, returning its `y`.
     pub(super) fn infer_table(
         &self,
         output_idx: usize,
@@ -638,9 +638,10 @@ impl Plan {
         tables: &Sparse,
         fused: Option<(f64, f64)>,
         scratch: &mut Scratch,
-    ) -> Reduced {
+    ) -> f64 {
         if let (0, Some((sum_w, sum_wz)), Some(fast)) = (output_idx, fused, &table.weighted[0]) {
-            return super::infer::finish_weighted(sum_w, sum_wz, fast.weighted_sum);
+            let y = super::infer::weighted_y(sum_w, sum_wz, fast.weighted_sum);
+            return scratch.set_point(output_idx, y);
         }
         let Some(fast) = &table.weighted[output_idx] else {
             return self.infer_sparse(output_idx, output, tables, scratch);
@@ -654,6 +655,7 @@ impl Plan {
                 sum_wz += g * fast.value[(rule_idx - table.first_rule) as usize];
             }
         }
-        super::infer::finish_weighted(sum_w, sum_wz, fast.weighted_sum)
+        let y = super::infer::weighted_y(sum_w, sum_wz, fast.weighted_sum);
+        scratch.set_point(output_idx, y)
     }
 }
