@@ -50,6 +50,9 @@ use crate::select::{min_form, slopes, trapezoid_min, trapezoid_select, triangle_
 use crate::system::{NoFire, OutOfRange, SystemType};
 use alloc::vec;
 use alloc::vec::Vec;
+use window::Windows;
+
+mod window;
 
 /// Samples per chunk: the width of the lane arrays (eight AVX2 or four AVX-512 registers
 /// of `f64`). Measured on the paper's FPD (benches/peers): 4 and 8 lanes leave the
@@ -1441,6 +1444,9 @@ struct FusedTable {
     /// order of left and of right consequent ends, and those ends.
     rank: [[u32; 2]; FUSED_TERMS * FUSED_TERMS],
     ends: [[f64; 2]; FUSED_TERMS * FUSED_TERMS],
+    /// For [`TypeReducer::Exact`] with two terms or more per axis: the cells of every
+    /// 2 x 2 window in their sorted orders.
+    windows: Option<Windows>,
     output: FusedOutput,
 }
 
@@ -1688,6 +1694,7 @@ impl Plan {
             unit_weights: true,
             rank: [[0; 2]; FUSED_TERMS * FUSED_TERMS],
             ends: [[0.0; 2]; FUSED_TERMS * FUSED_TERMS],
+            windows: None,
             output: output_kind,
         };
         for axis in 0..2 {
@@ -1746,6 +1753,12 @@ impl Plan {
             }
         }
         fused.unit_weights = fused.weight.iter().all(|&w| w == 1.0);
+        if let FusedOutput::Sorted {
+            reducer: TypeReducer::Exact,
+        } = output_kind
+        {
+            fused.windows = Windows::of(&fused);
+        }
         let fits = !matches!(output_kind, FusedOutput::Sorted { .. }) || fused.few_cells();
         (fits && fused.weight.iter().all(|w| w.is_finite())).then_some(fused)
     }
@@ -2168,9 +2181,14 @@ impl FusedTable {
         points: &mut SortedPoints,
     ) -> Lane {
         const MAX: usize = FusedTable::MAX_CELLS;
+        let runs = self.runs(mu_hi);
+        if let Some(y) = (self.windows.as_ref())
+            .and_then(|windows| windows.exact_lanes(self, mu_lo, mu_hi, &runs, points))
+        {
+            return y;
+        }
         let mut n_lane = [0usize; LANES];
         let mut steps = 0;
-        let runs = self.runs(mu_hi);
         for l in 0..len {
             if refused[l] != 0 {
                 continue;
