@@ -2181,12 +2181,12 @@ impl FusedTable {
         points: &mut SortedPoints,
     ) -> Lane {
         const MAX: usize = FusedTable::MAX_CELLS;
-        let runs = self.runs(mu_hi);
         if let Some(y) = (self.windows.as_ref())
-            .and_then(|windows| windows.exact_lanes(self, mu_lo, mu_hi, &runs, points))
+            .and_then(|windows| windows.exact_lanes(self, mu_lo, mu_hi, points))
         {
             return y;
         }
+        let runs = self.runs(mu_hi);
         let mut n_lane = [0usize; LANES];
         let mut steps = 0;
         for l in 0..len {
@@ -2219,8 +2219,8 @@ impl FusedTable {
                 }
             }
         }
-        let y_l = exact_end::<true>(&points[0], steps);
-        let y_r = exact_end::<false>(&points[1], steps);
+        let y_l = exact_end::<true>(&points[0], steps, point_lower_sums(&points[0], steps));
+        let y_r = exact_end::<false>(&points[1], steps, point_lower_sums(&points[1], steps));
         let mut y = ZERO;
         for l in 0..LANES {
             let valid = !y_l[l].is_nan() && !y_r[l].is_nan();
@@ -2237,11 +2237,11 @@ impl FusedTable {
 /// Each lane's sorted points, indexed by end (left, right), `(c, lo, hi)` and step.
 type SortedPoints = [[[Lane; FusedTable::MAX_CELLS]; 3]; 2];
 
-/// `exact_left` (`LEFT`) or `exact_right` of reduce/exact.rs over lanes whose sorted points
-/// are `points` = `(c, lo, hi)` by step, `steps` of them: [`exact_search`] with the points
-/// taken per lane instead of per rule.
-fn exact_end<const LEFT: bool>(points: &[[Lane; FusedTable::MAX_CELLS]; 3], steps: usize) -> Lane {
-    let [c, lo, hi] = points;
+/// The all-lower sums `(sum lo c, sum lo)` over lanes whose sorted points are `points` =
+/// `(c, lo, hi)` by step, `steps` of them, in step order (see [`exact_end`]).
+#[inline]
+fn point_lower_sums(points: &[[Lane; FusedTable::MAX_CELLS]; 3], steps: usize) -> (Lane, Lane) {
+    let [c, lo, _] = points;
     let (mut num, mut den) = (ZERO, ZERO);
     for step in 0..steps {
         for l in 0..LANES {
@@ -2249,6 +2249,20 @@ fn exact_end<const LEFT: bool>(points: &[[Lane; FusedTable::MAX_CELLS]; 3], step
             den[l] += lo[step][l];
         }
     }
+    (num, den)
+}
+
+/// `exact_left` (`LEFT`) or `exact_right` of reduce/exact.rs over lanes whose sorted points
+/// are `points` = `(c, lo, hi)` by step, `steps` of them, from their all-lower sums
+/// `lower` ([`point_lower_sums`], which both ends share when their points are the same):
+/// [`exact_search`] with the points taken per lane instead of per rule.
+fn exact_end<const LEFT: bool>(
+    points: &[[Lane; FusedTable::MAX_CELLS]; 3],
+    steps: usize,
+    lower: (Lane, Lane),
+) -> Lane {
+    let [c, lo, hi] = points;
+    let (mut num, mut den) = lower;
     let mut best = ZERO;
     let mut found = [0u64; LANES];
     for l in 0..LANES {
