@@ -106,11 +106,11 @@ impl Windows {
             // Below the table size: each start is below its axis's terms less one.
             win[l] = (start[0][l] as usize * self.inner + start[1][l] as usize) % WINDOW_SLOTS;
         }
+        let grades = [
+            window_grades(&start[0], &mu_lo[0], &mu_hi[0]),
+            window_grades(&start[1], &mu_lo[1], &mu_hi[1]),
+        ];
         for at in (0..LANES).step_by(FUSED_LANES) {
-            let grades = [
-                window_grades(n_outer, &start[0], &mu_lo[0], &mu_hi[0], at),
-                window_grades(n_inner, &start[1], &mu_lo[1], &mu_hi[1], at),
-            ];
             let win: [usize; FUSED_LANES] = core::array::from_fn(|l| win[at + l] % WINDOW_SLOTS);
             let sides = if self.same_ends { 1 } else { 2 };
             for side in 0..sides {
@@ -157,19 +157,25 @@ impl Windows {
         points: &mut [[Lane; FusedTable::MAX_CELLS]; 3],
     ) {
         let [[lo0, hi0], [lo1, hi1]] = grades;
+        let load = |g: &[Lane; 2]| [Group::load(&g[0], at), Group::load(&g[1], at)];
+        let (lo0, hi0, lo1, hi1) = (load(lo0), load(hi0), load(lo1), load(hi1));
         let order = &self.order[side];
         let code: [u64; FUSED_LANES] = core::array::from_fn(|l| order[win[l]]);
         let [c_out, lo_out, hi_out] = points;
         for m in 0..CELLS {
             let (c, weight) = (&self.c[side][m], &self.weight[side][m]);
-            let outer = core::array::from_fn(|l| (code[l] >> (2 * m)) & 2 != 0);
-            let inner = core::array::from_fn(|l| (code[l] >> (2 * m)) & 1 != 0);
-            let lo = lo0[1]
-                .select(&outer, lo0[0])
-                .mul(lo1[1].select(&inner, lo1[0]));
-            let hi = hi0[1]
-                .select(&outer, hi0[0])
-                .mul(hi1[1].select(&inner, hi1[0]));
+            // The cell's term on each axis: of its two bits, 2 the outer, 1 the inner.
+            let pick = |g: &[Group; 2], bit: u64| {
+                Group(core::array::from_fn(|l| {
+                    if (code[l] >> (2 * m)) & bit != 0 {
+                        g[1].0[l]
+                    } else {
+                        g[0].0[l]
+                    }
+                }))
+            };
+            let lo = pick(&lo0, 2).mul(pick(&lo1, 1));
+            let hi = pick(&hi0, 2).mul(pick(&hi1, 1));
             // `ordered_lower` in plan.rs.
             let lo = Group(core::array::from_fn(|l| {
                 if lo.0[l] > hi.0[l] {
@@ -193,9 +199,9 @@ impl Windows {
     }
 }
 
-/// Indexed by lower/upper, then window term (0 or 1): the grades of a group's windows on
+/// Indexed by lower/upper, then window term (0 or 1): each lane's grades in its window on
 /// one axis.
-type WindowGrades = [[Group; 2]; 2];
+type WindowGrades = [[Lane; 2]; 2];
 
 /// Each lane's window start on an axis of `n` terms (at least 2) with upper grades
 /// `mu_hi`: the first term whose grade is positive, kept below the last term; `None` when
@@ -224,43 +230,23 @@ fn window_starts(n: usize, mu_hi: &[Lane; FUSED_TERMS]) -> Option<[u64; LANES]> 
     (outside == 0).then_some(first)
 }
 
-/// The grades of lanes `at..at + FUSED_LANES` in the windows starting at `start` on an
-/// axis of `n` terms, selected over the terms in registers (selects into lane arrays came
-/// out as branches around scalar stores).
+/// Each lane's grades in its window on one axis, from the grades `mu_lo`, `mu_hi` of the
+/// axis's terms: a load per lane at its term (selects over the terms came out as branches
+/// around scalar stores, or as mask shuffles in register groups).
 #[inline(always)]
 fn window_grades(
-    n: usize,
     start: &[u64; LANES],
     mu_lo: &[Lane; FUSED_TERMS],
     mu_hi: &[Lane; FUSED_TERMS],
-    at: usize,
 ) -> WindowGrades {
-    let mut window = [[Group::ZERO; 2]; 2];
-    for term in 0..n.min(FUSED_TERMS) {
-        let lo = Group::load(&mu_lo[term], at);
-        let hi = Group::load(&mu_hi[term], at);
-        let t = term as u64;
-        let first = core::array::from_fn(|l| start[at + l] == t);
-        let second = core::array::from_fn(|l| start[at + l] + 1 == t);
-        let [[lo0, lo1], [hi0, hi1]] = &mut window;
-        *lo0 = lo.select(&first, *lo0);
-        *hi0 = hi.select(&first, *hi0);
-        *lo1 = lo.select(&second, *lo1);
-        *hi1 = hi.select(&second, *hi1);
+    let mut grades = [[ZERO; 2]; 2];
+    for t in 0..2 {
+        for l in 0..LANES {
+            // Below FUSED_TERMS: a start is below its axis's terms less one.
+            let term = (start[l] as usize + t) % FUSED_TERMS;
+            grades[0][t][l] = mu_lo[term][l];
+            grades[1][t][l] = mu_hi[term][l];
+        }
     }
-    window
-}
-
-impl Group {
-    /// `self` where `pick` is true, else `other`.
-    #[inline(always)]
-    fn select(self, pick: &[bool; FUSED_LANES], other: Group) -> Group {
-        Group(core::array::from_fn(|l| {
-            if pick[l] {
-                self.0[l]
-            } else {
-                other.0[l]
-            }
-        }))
-    }
+    grades
 }
