@@ -10,8 +10,7 @@
 //! ends are those of `exact_left` / `exact_right` over the fired cells alone.
 
 use super::{
-    exact_end, point_lower_sums, FusedTable, Group, Lane, SortedPoints, FUSED_LANES, FUSED_TERMS,
-    LANES, ZERO,
+    exact_end, point_lower_sums, FusedTable, Lane, SortedPoints, FUSED_TERMS, LANES, ZERO,
 };
 
 /// Cells per window.
@@ -110,16 +109,13 @@ impl Windows {
             window_grades(&start[0], &mu_lo[0], &mu_hi[0]),
             window_grades(&start[1], &mu_lo[1], &mu_hi[1]),
         ];
-        for at in (0..LANES).step_by(FUSED_LANES) {
-            let win: [usize; FUSED_LANES] = core::array::from_fn(|l| win[at + l] % WINDOW_SLOTS);
-            let sides = if self.same_ends { 1 } else { 2 };
-            for side in 0..sides {
-                let points = &mut points[side];
-                if table.unit_weights {
-                    self.lay_out::<false>(side, at, &win, &grades, points);
-                } else {
-                    self.lay_out::<true>(side, at, &win, &grades, points);
-                }
+        let sides = if self.same_ends { 1 } else { 2 };
+        for side in 0..sides {
+            let points = &mut points[side];
+            if table.unit_weights {
+                self.lay_out::<false>(side, &win, &grades, points);
+            } else {
+                self.lay_out::<true>(side, &win, &grades, points);
             }
         }
         let right = if self.same_ends { 0 } else { 1 };
@@ -143,58 +139,42 @@ impl Windows {
         Some(y)
     }
 
-    /// The 4 points `(c, lo, hi)` at one end of the lanes `at..at + FUSED_LANES` in
-    /// windows `win`, in each window's order, as `lane_cells` weighs them
-    /// (`ordered_lower`, then the weight; with `WEIGHTED` false every weight is 1 and
-    /// 1 * x = x exactly).
+    /// Each lane's 4 points `(c, lo, hi)` at one end in its window `win`, in the window's
+    /// order, as `lane_cells` weighs them (`ordered_lower`, then the weight; with
+    /// `WEIGHTED` false every weight is 1 and 1 * x = x exactly).
     #[inline(always)]
     fn lay_out<const WEIGHTED: bool>(
         &self,
         side: usize,
-        at: usize,
-        win: &[usize; FUSED_LANES],
+        win: &[usize; LANES],
         grades: &[WindowGrades; 2],
         points: &mut [[Lane; FusedTable::MAX_CELLS]; 3],
     ) {
         let [[lo0, hi0], [lo1, hi1]] = grades;
-        let load = |g: &[Lane; 2]| [Group::load(&g[0], at), Group::load(&g[1], at)];
-        let (lo0, hi0, lo1, hi1) = (load(lo0), load(hi0), load(lo1), load(hi1));
         let order = &self.order[side];
-        let code: [u64; FUSED_LANES] = core::array::from_fn(|l| order[win[l]]);
+        let mut code = [0u64; LANES];
+        for l in 0..LANES {
+            code[l] = order[win[l] % WINDOW_SLOTS];
+        }
         let [c_out, lo_out, hi_out] = points;
         for m in 0..CELLS {
             let (c, weight) = (&self.c[side][m], &self.weight[side][m]);
-            // The cell's term on each axis: of its two bits, 2 the outer, 1 the inner.
-            let pick = |g: &[Group; 2], bit: u64| {
-                Group(core::array::from_fn(|l| {
-                    if (code[l] >> (2 * m)) & bit != 0 {
-                        g[1].0[l]
-                    } else {
-                        g[0].0[l]
-                    }
-                }))
-            };
-            let lo = pick(&lo0, 2).mul(pick(&lo1, 1));
-            let hi = pick(&hi0, 2).mul(pick(&hi1, 1));
-            // `ordered_lower` in plan.rs.
-            let lo = Group(core::array::from_fn(|l| {
-                if lo.0[l] > hi.0[l] {
-                    hi.0[l]
+            for l in 0..LANES {
+                // The cell's term on each axis: of its two bits, 2 the outer, 1 the inner.
+                let q = code[l] >> (2 * m);
+                let (a, b) = (usize::from(q & 2 != 0), usize::from(q & 1 != 0));
+                let lo = lo0[a][l] * lo1[b][l];
+                let hi = hi0[a][l] * hi1[b][l];
+                // `ordered_lower` in plan.rs.
+                let lo = if lo > hi { hi } else { lo };
+                let w = win[l] % WINDOW_SLOTS;
+                (lo_out[m][l], hi_out[m][l]) = if WEIGHTED {
+                    (weight[w] * lo, weight[w] * hi)
                 } else {
-                    lo.0[l]
-                }
-            }));
-            let (lo, hi) = if WEIGHTED {
-                let weight = Group(core::array::from_fn(|l| weight[win[l]]));
-                (weight.mul(lo), weight.mul(hi))
-            } else {
-                (lo, hi)
-            };
-            let c = Group(core::array::from_fn(|l| c[win[l]]));
-            let lanes = at..at + FUSED_LANES;
-            c_out[m][lanes.clone()].copy_from_slice(&c.0);
-            lo_out[m][lanes.clone()].copy_from_slice(&lo.0);
-            hi_out[m][lanes].copy_from_slice(&hi.0);
+                    (lo, hi)
+                };
+                c_out[m][l] = c[w];
+            }
         }
     }
 }
