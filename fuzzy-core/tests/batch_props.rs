@@ -657,6 +657,26 @@ proptest! {
         assert_same(&expected, &batch(&plan, &columns, n, &mut scratch), &columns, "fused")?;
     }
 
+    /// The exact reducer's 2 x 2 window kernel on fused IT2 tables against scalar
+    /// evaluation: partitions that touch, leave gaps or overlap three deep (on one axis or
+    /// both, so that chunks also fall back to the general path), shoulders, trapezoids,
+    /// heights, weights, crisp and interval consequents, points on every corner, outside
+    /// the range and NaN, over several chunks.
+    #[test]
+    fn fused_exact_windows_equal_scalar(
+        seed in any::<u64>(),
+        terms in (2usize..9, 2usize..9),
+        n in 1usize..200,
+    ) {
+        let (system, corners) = windows_table(seed, terms);
+        let plan = system.compile().expect("valid system");
+        prop_assert!(plan.is_rule_table());
+        let columns = corner_columns(seed, &corners, n);
+        let expected = scalar(&plan, &columns, n);
+        let mut scratch = BatchScratch::new(&plan);
+        assert_same(&expected, &batch(&plan, &columns, n, &mut scratch), &columns, "windows")?;
+    }
+
     /// The batched exact reducer against every exact scalar reducer on the IT2 FPD.
     #[test]
     fn batch_exact_agrees_with_every_exact_reducer(e in -1.2f64..1.2, de in -1.2f64..1.2, alpha in 0.05f64..0.95) {
@@ -900,4 +920,134 @@ fn fused_systems_are_mostly_rule_tables() {
         systems >= 150 && tables * 10 >= systems * 9,
         "{tables} tables of {systems} systems"
     );
+}
+
+/// An IT2 two-input table under the exact reducer whose pieces all have fused forms
+/// (triangles and trapezoids, same-shape lower functions, product `and`), with each axis's
+/// term corners: partitions of `terms` terms that touch, leave gaps or reach over three
+/// terms, drawn per axis.
+fn windows_table(seed: u64, terms: (usize, usize)) -> (System, [Vec<f64>; 2]) {
+    let mut rng = Rng(seed);
+    let mut system = System::new("windows", SystemType::Interval2);
+    let mut corners = [Vec::new(), Vec::new()];
+    let mut ids = Vec::new();
+    for (axis, &n_terms) in [terms.0, terms.1].iter().enumerate() {
+        let mut input = Input::new(format!("x{axis}"), -1.0, 1.0).with_out_of_range(rng.pick(&[
+            OutOfRange::AsIs,
+            OutOfRange::Clamp,
+            OutOfRange::Error,
+        ]));
+        let spacing = 2.0 / (n_terms - 1) as f64;
+        // Touching (the paper's) most often; gaps; three deep.
+        let reach = spacing * rng.pick(&[1.0, 1.0, 1.0, 0.5, 0.75, 1.5]);
+        let trapezoids = rng.chance(0.3);
+        let shoulders = rng.chance(0.4);
+        for t in 0..n_terms {
+            let peak = -1.0 + spacing * t as f64;
+            let top = if trapezoids { 0.25 * spacing } else { 0.0 };
+            let (b, c) = (peak - top, peak + top);
+            let a = if shoulders && t == 0 {
+                f64::NEG_INFINITY
+            } else {
+                b - reach
+            };
+            let d = if shoulders && t == n_terms - 1 {
+                f64::INFINITY
+            } else {
+                c + reach
+            };
+            corners[axis].extend([a, b, c, d].into_iter().filter(|x| x.is_finite()));
+            let upper = if trapezoids || a.is_infinite() || d.is_infinite() {
+                Mf::trapezoid(a, b, c, d)
+            } else {
+                Mf::triangle(a, b, d)
+            }
+            .expect("valid shape");
+            let upper = if rng.chance(0.2) {
+                upper
+                    .with_height(rng.range(0.5, 1.0))
+                    .expect("height in [0, 1]")
+            } else {
+                upper
+            };
+            let height = upper.height();
+            let set = if rng.chance(0.3) {
+                IntervalMf::from_type1(upper)
+            } else {
+                let lower = upper
+                    .clone()
+                    .with_height(height * rng.range(0.1, 1.0))
+                    .expect("height in [0, 1]");
+                IntervalMf::new(upper, lower).expect("a scaled copy lies below")
+            };
+            input = input.with_term(format!("t{t}"), set);
+        }
+        ids.push(system.add_input(input).expect("valid input"));
+    }
+    let interval = rng.chance(0.5);
+    let n_out = 2 + rng.below(5);
+    let mut output = Output::sugeno("y", -1.0, 1.0);
+    for t in 0..n_out {
+        let value = if rng.chance(0.4) {
+            rng.pick(&[-1.0, -0.5, 0.0, 0.5, 1.0, -0.0])
+        } else {
+            rng.range(-1.5, 1.5)
+        };
+        let set = if interval && rng.chance(0.8) {
+            Interval::new(value, value + rng.range(0.0, 0.6))
+        } else {
+            Interval::point(value)
+        };
+        output = output.with_term(format!("c{t}"), OutputSet::Constant(set));
+    }
+    output.reducer = TypeReducer::Exact;
+    output.no_fire = rng.pick(&[NoFire::Nan, NoFire::MidRange, NoFire::Value(0.25)]);
+    output.lock_range = rng.chance(0.3);
+    let y = system.add_output(output).expect("valid output");
+    let mut block = RuleBlock {
+        and: TNorm::Product,
+        ..RuleBlock::default()
+    };
+    let weights = rng.chance(0.3);
+    let outer_first = rng.chance(0.5);
+    let (outer, inner) = if outer_first { (0, 1) } else { (1, 0) };
+    let n = [terms.0, terms.1];
+    for i in 0..n[outer] {
+        for j in 0..n[inner] {
+            let (t0, t1) = if outer_first { (i, j) } else { (j, i) };
+            let pairs = [(ids[0], TermId(t0)), (ids[1], TermId(t1))];
+            let then = vec![Consequent::new(y, TermId(rng.below(n_out)))];
+            let mut rule = Rule::new(Antecedent::all_of(&pairs).expect("pairs"), then);
+            if weights && rng.chance(0.5) {
+                let free = rng.unit();
+                rule = rule.with_weight(rng.pick(&[0.0, 1.0, free]));
+            }
+            block.rules.push(rule);
+        }
+    }
+    system.add_block(block).expect("valid rules");
+    (system, corners)
+}
+
+/// Columns of `n` points: each axis's corners (exactly), points next to them, points in
+/// and out of range, NaN.
+fn corner_columns(seed: u64, corners: &[Vec<f64>; 2], n: usize) -> Vec<Vec<f64>> {
+    let mut rng = Rng(seed ^ 0x5555_aaaa);
+    corners
+        .iter()
+        .map(|corners| {
+            (0..n)
+                .map(|_| match rng.below(16) {
+                    0 => f64::NAN,
+                    1 => rng.range(-3.0, 3.0),
+                    2..=6 => rng.pick(corners),
+                    7 => {
+                        let x: f64 = rng.pick(corners);
+                        x + rng.pick(&[-1e-12, 1e-12, -1e-300, 1e-300])
+                    }
+                    _ => rng.range(-1.0, 1.0),
+                })
+                .collect()
+        })
+        .collect()
 }
