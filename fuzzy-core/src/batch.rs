@@ -2237,10 +2237,19 @@ impl FusedTable {
 /// Each lane's sorted points, indexed by end (left, right), `(c, lo, hi)` and step.
 type SortedPoints = [[[Lane; FusedTable::MAX_CELLS]; 3]; 2];
 
-/// The all-lower sums `(sum lo c, sum lo)` over lanes whose sorted points are `points` =
-/// `(c, lo, hi)` by step, `steps` of them, in step order (see [`exact_end`]).
+/// The all-lower sums of an end over lanes (see [`exact_end`]) and their quotient, the
+/// first candidate of both ends.
+#[derive(Clone, Copy)]
+struct LowerSums {
+    num: Lane,
+    den: Lane,
+    y: Lane,
+}
+
+/// The [`LowerSums`] `(sum lo c, sum lo)` over lanes whose sorted points are `points` =
+/// `(c, lo, hi)` by step, `steps` of them, in step order.
 #[inline]
-fn point_lower_sums(points: &[[Lane; FusedTable::MAX_CELLS]; 3], steps: usize) -> (Lane, Lane) {
+fn point_lower_sums(points: &[[Lane; FusedTable::MAX_CELLS]; 3], steps: usize) -> LowerSums {
     let [c, lo, _] = points;
     let (mut num, mut den) = (ZERO, ZERO);
     for step in 0..steps {
@@ -2249,7 +2258,11 @@ fn point_lower_sums(points: &[[Lane; FusedTable::MAX_CELLS]; 3], steps: usize) -
             den[l] += lo[step][l];
         }
     }
-    (num, den)
+    let mut y = ZERO;
+    for l in 0..LANES {
+        y[l] = num[l] / den[l];
+    }
+    LowerSums { num, den, y }
 }
 
 /// `exact_left` (`LEFT`) or `exact_right` of reduce/exact.rs over lanes whose sorted points
@@ -2259,14 +2272,18 @@ fn point_lower_sums(points: &[[Lane; FusedTable::MAX_CELLS]; 3], steps: usize) -
 fn exact_end<const LEFT: bool>(
     points: &[[Lane; FusedTable::MAX_CELLS]; 3],
     steps: usize,
-    lower: (Lane, Lane),
+    lower: LowerSums,
 ) -> Lane {
     let [c, lo, hi] = points;
-    let (mut num, mut den) = lower;
+    let LowerSums {
+        mut num,
+        mut den,
+        y: first,
+    } = lower;
     let mut best = ZERO;
     let mut found = [0u64; LANES];
     for l in 0..LANES {
-        let v = num[l] / den[l];
+        let v = first[l];
         let valid = !v.is_nan();
         let none = if LEFT {
             f64::INFINITY
@@ -2290,6 +2307,9 @@ fn exact_end<const LEFT: bool>(
             found[l] |= u64::from(better);
         }
     }
+    // The right end's all-upper quotient, kept for its fallback (NaN when there are no
+    // steps: then the sums are 0 and the result NaN anyway).
+    let mut all_upper = [f64::NAN; LANES];
     if !LEFT && steps > 0 {
         for l in 0..LANES {
             let d = hi[0][l] - lo[0][l];
@@ -2299,6 +2319,7 @@ fn exact_end<const LEFT: bool>(
             let better = v > best[l];
             best[l] = if better { v } else { best[l] };
             found[l] |= u64::from(better);
+            all_upper[l] = v;
         }
     }
     let mut y = ZERO;
@@ -2310,7 +2331,7 @@ fn exact_end<const LEFT: bool>(
             f64::NAN
         } else {
             // exact_right's "upper grades everywhere".
-            num[l] / den[l]
+            all_upper[l]
         };
         y[l] = if valid { v } else { f64::NAN };
     }
