@@ -26,9 +26,12 @@
 //! output column in chunks, with each chunk's grades on the stack and every cell's sums in
 //! registers over groups of 8 points (type-1 weighted averages, IT2 BMM and Nie-Tan), or,
 //! for the reducers that sort (KM, exact, ..), the few fired cells of each point sorted as
-//! the scalar pair kernel sorts them and reduced by the scalar reducer. Triangles and
-//! trapezoids with finite corners are graded in the min form of `select.rs`'s
-//! `trapezoid_min`: fewer operations than the select form, the same bits.
+//! the scalar pair kernel sorts them and reduced by the scalar reducer. The exact reducer
+//! runs over lanes instead: where every point's positive grades lie in two adjacent terms
+//! per axis (the paper's partitions), over each point's 2 x 2 window of cells in an order
+//! fixed when the kernel is chosen (`batch/window.rs`), else over the sorted cells.
+//! Triangles and trapezoids with finite corners are graded in the min form of
+//! `select.rs`'s `trapezoid_min`: fewer operations than the select form, the same bits.
 //!
 //! With the `parallel` feature, [`Plan::par_eval_batch`] splits large batches over rayon's
 //! threads.
@@ -2167,11 +2170,13 @@ impl FusedTable {
         y
     }
 
-    /// [`TypeReducer::Exact`] over a chunk: each lane's fired cells sorted at both ends
-    /// (as [`FusedTable::sorted_lanes`]), laid out by step and lane, then `exact_left` and
-    /// `exact_right` of reduce/exact.rs over lanes (the arithmetic of [`exact_search`]).
-    /// Lanes with fewer cells are padded with zero points at the high end, which change
-    /// no sum and repeat the previous candidate, which never wins (ties do not replace).
+    /// [`TypeReducer::Exact`] over a chunk: over 2 x 2 windows ([`Windows::exact_lanes`])
+    /// when every lane's positive grades lie in one; else each lane's fired cells sorted at
+    /// both ends (as [`FusedTable::sorted_lanes`]), laid out by step and lane, then
+    /// `exact_left` and `exact_right` of reduce/exact.rs over lanes (the arithmetic of
+    /// [`exact_search`]). Lanes with fewer cells are padded with zero points at the high
+    /// end, which change no sum and repeat the previous candidate, which never wins (ties
+    /// do not replace).
     fn exact_lanes(
         &self,
         mu_lo: &[[Lane; FUSED_TERMS]; 2],

@@ -4,8 +4,9 @@
 //! lays out its window's 4 points in that order with selects and table loads, and
 //! `exact_end` runs 4 steps: no per-point branches, no sorting.
 //!
-//! The window's unfired cells are zero points (`lo = hi = 0`), which may sit anywhere in
-//! the sorted list: they add exact zeros to every sum (which start at +0.0 and so are never
+//! The window's unfired cells are zero points (`lo = hi = 0`: grades are never NaN at an
+//! admitted point in a fused table, and `lo <= hi`), which may sit anywhere in the sorted
+//! list: they add exact zeros to every sum (which start at +0.0 and so are never
 //! -0.0) and repeat the previous candidate, which never wins a strict comparison, so both
 //! ends are those of `exact_left` / `exact_right` over the fired cells alone.
 
