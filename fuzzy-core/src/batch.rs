@@ -51,6 +51,7 @@ use crate::reduce::{SortedFirings, TypeReducer};
 use crate::rule::Activation;
 use crate::select::{min_form, slopes, trapezoid_min, trapezoid_select, triangle_select, Slopes};
 use crate::system::{NoFire, OutOfRange, SystemType};
+use alloc::boxed::Box;
 use alloc::vec;
 use alloc::vec::Vec;
 use window::Windows;
@@ -114,6 +115,10 @@ pub struct BatchScratch {
     table: Option<TableKernel>,
     /// The rule table's kernel straight from columns to column, when it has one.
     fused: Option<FusedTable>,
+    /// The 2 x 2 windows of a [`FusedTable`] under [`TypeReducer::Exact`], valid when
+    /// `windows_built`.
+    windows: Box<Windows>,
+    windows_built: bool,
     /// True for rule tables without a [`TableKernel`] whose scalar pair kernel applies:
     /// each point is evaluated by [`Plan::eval`].
     pair_per_point: bool,
@@ -227,6 +232,8 @@ impl BatchScratch {
             kernels: vec![OutputKernel::PerPoint; n_outputs],
             table: None,
             fused: None,
+            windows: Box::new(Windows::new()),
+            windows_built: false,
             pair_per_point: false,
             scalar: Scratch::new(plan),
             previous: vec![f64::NAN; n_outputs],
@@ -275,7 +282,8 @@ impl Plan {
         let n = self.check_columns(inputs, outputs)?;
         self.prepare(scratch);
         if let (Some(fused), [output]) = (&scratch.fused, &mut *outputs) {
-            self.eval_fused(fused, inputs, output);
+            let windows = scratch.windows_built.then_some(&*scratch.windows);
+            self.eval_fused(fused, windows, inputs, output);
             return Ok(());
         }
         let mut start = 0;
@@ -396,6 +404,18 @@ impl Plan {
             });
         scratch.table = self.table_kernel(scratch);
         scratch.fused = self.fused_table(scratch);
+        scratch.windows_built = match &scratch.fused {
+            Some(
+                fused @ FusedTable {
+                    output:
+                        FusedOutput::Sorted {
+                            reducer: TypeReducer::Exact,
+                        },
+                    ..
+                },
+            ) => scratch.windows.fill(fused),
+            _ => false,
+        };
         scratch.pair_per_point = scratch.table.is_none()
             && self.outputs.len() == 1
             && self.table.as_ref().is_some_and(|t| t.has_pair_kernel())
@@ -1447,9 +1467,6 @@ struct FusedTable {
     /// order of left and of right consequent ends, and those ends.
     rank: [[u32; 2]; FUSED_TERMS * FUSED_TERMS],
     ends: [[f64; 2]; FUSED_TERMS * FUSED_TERMS],
-    /// For [`TypeReducer::Exact`] with two terms or more per axis: the cells of every
-    /// 2 x 2 window in their sorted orders.
-    windows: Option<Windows>,
     output: FusedOutput,
 }
 
@@ -1697,7 +1714,6 @@ impl Plan {
             unit_weights: true,
             rank: [[0; 2]; FUSED_TERMS * FUSED_TERMS],
             ends: [[0.0; 2]; FUSED_TERMS * FUSED_TERMS],
-            windows: None,
             output: output_kind,
         };
         for axis in 0..2 {
@@ -1756,12 +1772,6 @@ impl Plan {
             }
         }
         fused.unit_weights = fused.weight.iter().all(|&w| w == 1.0);
-        if let FusedOutput::Sorted {
-            reducer: TypeReducer::Exact,
-        } = output_kind
-        {
-            fused.windows = Windows::of(&fused);
-        }
         let fits = !matches!(output_kind, FusedOutput::Sorted { .. }) || fused.few_cells();
         (fits && fused.weight.iter().all(|w| w.is_finite())).then_some(fused)
     }
@@ -1770,13 +1780,21 @@ impl Plan {
     /// points: grades over the chunk, then the cells over groups of [`FUSED_LANES`] with
     /// the sums in registers.
     #[inline(never)]
-    fn eval_fused(&self, fused: &FusedTable, inputs: &[&[f64]], output: &mut [f64]) {
+    fn eval_fused(
+        &self,
+        fused: &FusedTable,
+        windows: Option<&Windows>,
+        inputs: &[&[f64]],
+        output: &mut [f64],
+    ) {
         let n = output.len();
         // Written before read: each chunk grades the terms its cells load.
         let mut mu_lo = [[ZERO; FUSED_TERMS]; 2];
         let mut mu_hi = [[ZERO; FUSED_TERMS]; 2];
-        // Sorted points for the exact reducer (see `exact_lanes`), written before read.
-        let mut points = [[[ZERO; FusedTable::MAX_CELLS]; 3]; 2];
+        let mut sorted = SortedWork {
+            points: [[[ZERO; FusedTable::MAX_CELLS]; 3]; 2],
+            windows,
+        };
         let mut start = 0;
         while start < n {
             let len = LANES.min(n - start);
@@ -1786,7 +1804,7 @@ impl Plan {
                 start,
                 len,
                 [&mut mu_lo, &mut mu_hi],
-                &mut points,
+                &mut sorted,
             );
             output[start..start + len].copy_from_slice(&y[..len]);
             start += len;
@@ -1803,7 +1821,7 @@ impl Plan {
         start: usize,
         len: usize,
         [mu_lo, mu_hi]: [&mut [[Lane; FUSED_TERMS]; 2]; 2],
-        points: &mut SortedPoints,
+        sorted: &mut SortedWork,
     ) -> Lane {
         debug_assert!((1..=LANES).contains(&len));
         let it2 = !matches!(fused.output, FusedOutput::Weighted { .. });
@@ -1864,7 +1882,7 @@ impl Plan {
             }
         }
         if let FusedOutput::Sorted { reducer } = fused.output {
-            let y = fused.sorted_lanes(reducer, mu_lo, mu_hi, &refused, len, points);
+            let y = fused.sorted_lanes(reducer, mu_lo, mu_hi, &refused, len, sorted);
             return self.fused_policies(y, &refused);
         }
         // 3 and 4. Cells in rule order. Grades are finite and non-negative, so an unfired
@@ -2117,11 +2135,11 @@ impl FusedTable {
         mu_hi: &[[Lane; FUSED_TERMS]; 2],
         refused: &[u64; LANES],
         len: usize,
-        points: &mut SortedPoints,
+        sorted: &mut SortedWork,
     ) -> Lane {
         const MAX: usize = FusedTable::MAX_CELLS;
         if reducer == TypeReducer::Exact {
-            return self.exact_lanes(mu_lo, mu_hi, refused, len, points);
+            return self.exact_lanes(mu_lo, mu_hi, refused, len, sorted);
         }
         let mut y = [f64::NAN; LANES];
         let runs = self.runs(mu_hi);
@@ -2183,11 +2201,11 @@ impl FusedTable {
         mu_hi: &[[Lane; FUSED_TERMS]; 2],
         refused: &[u64; LANES],
         len: usize,
-        points: &mut SortedPoints,
+        sorted: &mut SortedWork,
     ) -> Lane {
         const MAX: usize = FusedTable::MAX_CELLS;
-        if let Some(y) = (self.windows.as_ref())
-            .and_then(|windows| windows.exact_lanes(self, mu_lo, mu_hi, points))
+        let SortedWork { points, windows } = sorted;
+        if let Some(y) = windows.and_then(|windows| windows.exact_lanes(self, mu_lo, mu_hi, points))
         {
             return y;
         }
@@ -2241,6 +2259,14 @@ impl FusedTable {
 
 /// Each lane's sorted points, indexed by end (left, right), `(c, lo, hi)` and step.
 type SortedPoints = [[[Lane; FusedTable::MAX_CELLS]; 3]; 2];
+
+/// Working memory of [`FusedOutput::Sorted`] in a fused chunk.
+struct SortedWork<'a> {
+    /// For the exact reducer (see [`FusedTable::exact_lanes`]), written before read.
+    points: SortedPoints,
+    /// The exact reducer's windows, when the table has them.
+    windows: Option<&'a Windows>,
+}
 
 /// The all-lower sums of an end over lanes (see [`exact_end`]) and their quotient, the
 /// first candidate of both ends.

@@ -21,7 +21,9 @@ const CELLS: usize = 4;
 /// that a window index is kept in range by a mask.
 const WINDOW_SLOTS: usize = 64;
 
-/// Every window of a [`FusedTable`] with at least two terms per axis: window `(w0, w1)`
+/// Every window of a [`FusedTable`] with at least two terms per axis (kept in the
+/// [`BatchScratch`](super::BatchScratch), not in the table: moving it with the table on
+/// every batch cost small batches of every fused table): window `(w0, w1)`
 /// holds the cells of outer terms `w0, w0 + 1` and inner terms `w1, w1 + 1`, and is
 /// indexed by `w0 * inner + w1`. Its cell `2 a + b` is that of outer term `w0 + a` and
 /// inner term `w1 + b`.
@@ -29,7 +31,8 @@ const WINDOW_SLOTS: usize = 64;
 pub(super) struct Windows {
     /// Windows per outer term: the inner axis's terms less one.
     inner: usize,
-    /// Indexed by end (left, right) and window: the window's cells ascending by rank at
+    /// Indexed by end (left, right) and window (those past the table's are stale): the
+    /// window's cells ascending by rank at
     /// that end, two bits per step (step `m` in bits `2m..2m + 2`).
     order: [[u64; WINDOW_SLOTS]; 2],
     /// Indexed by end, step and window: the consequent end and the rule weight of the
@@ -42,21 +45,28 @@ pub(super) struct Windows {
 }
 
 impl Windows {
-    /// The windows of `table` (its ranks, ends and weights set), or `None` when an axis
-    /// has fewer than two terms.
-    pub(super) fn of(table: &FusedTable) -> Option<Windows> {
-        let [n_outer, n_inner] = table.n_terms;
-        if n_outer < 2 || n_inner < 2 || n_outer > FUSED_TERMS || n_inner > FUSED_TERMS {
-            return None;
-        }
-        let inner = n_inner - 1;
-        let mut windows = Windows {
-            inner,
+    /// A table with no windows, to be filled by [`Windows::fill`].
+    pub(super) fn new() -> Windows {
+        Windows {
+            inner: 0,
             order: [[0; WINDOW_SLOTS]; 2],
             c: [[[0.0; WINDOW_SLOTS]; CELLS]; 2],
             weight: [[[1.0; WINDOW_SLOTS]; CELLS]; 2],
             same_ends: true,
-        };
+        }
+    }
+
+    /// Fills in the windows of `table` (its ranks, ends and weights set) in place (the
+    /// table is rebuilt on every batch: only the windows in use are written); false when
+    /// an axis has fewer than two terms.
+    pub(super) fn fill(&mut self, table: &FusedTable) -> bool {
+        let [n_outer, n_inner] = table.n_terms;
+        if n_outer < 2 || n_inner < 2 || n_outer > FUSED_TERMS || n_inner > FUSED_TERMS {
+            return false;
+        }
+        let inner = n_inner - 1;
+        self.inner = inner;
+        let n_windows = (n_outer - 1) * inner;
         for w0 in 0..n_outer - 1 {
             for w1 in 0..inner {
                 let win = w0 * inner + w1;
@@ -66,22 +76,23 @@ impl Windows {
                     // Ranks are distinct: a strict order.
                     let mut by_rank: [usize; CELLS] = core::array::from_fn(|q| q);
                     by_rank.sort_unstable_by_key(|&q| table.rank[cells[q]][side]);
+                    self.order[side][win] = 0;
                     for (m, &q) in by_rank.iter().enumerate() {
-                        windows.order[side][win] |= (q as u64) << (2 * m);
-                        windows.c[side][m][win] = table.ends[cells[q]][side];
-                        windows.weight[side][m][win] = table.weight[cells[q]];
+                        self.order[side][win] |= (q as u64) << (2 * m);
+                        self.c[side][m][win] = table.ends[cells[q]][side];
+                        self.weight[side][m][win] = table.weight[cells[q]];
                     }
                 }
             }
         }
-        windows.same_ends = windows.order[0] == windows.order[1]
+        self.same_ends = self.order[0][..n_windows] == self.order[1][..n_windows]
             && (0..CELLS).all(|m| {
-                let (left, right) = (&windows.c[0][m], &windows.c[1][m]);
+                let (left, right) = (&self.c[0][m][..n_windows], &self.c[1][m][..n_windows]);
                 left.iter()
                     .zip(right)
                     .all(|(l, r)| l.to_bits() == r.to_bits())
             });
-        Some(windows)
+        true
     }
 
     /// `(y_l + y_r) / 2` of [`TypeReducer::Exact`](crate::reduce::TypeReducer::Exact)
