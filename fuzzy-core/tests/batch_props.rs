@@ -675,6 +675,17 @@ proptest! {
         let expected = scalar(&plan, &columns, n);
         let mut scratch = BatchScratch::new(&plan);
         assert_same(&expected, &batch(&plan, &columns, n, &mut scratch), &columns, "windows")?;
+        // The same scratch on another table of the same sizes (the windows are rebuilt in
+        // place), then on the first again after a round under BMM.
+        let (other, _) = windows_table(seed.wrapping_add(1), terms);
+        let other = other.compile().expect("valid system");
+        let other_expected = scalar(&other, &columns, n);
+        assert_same(&other_expected, &batch(&other, &columns, n, &mut scratch), &columns, "windows, reused")?;
+        let mut plan = plan;
+        plan.set_reducer(TypeReducer::Bmm { m: 0.5, n: 0.5 });
+        assert_same(&scalar(&plan, &columns, n), &batch(&plan, &columns, n, &mut scratch), &columns, "bmm, reused")?;
+        plan.set_reducer(TypeReducer::Exact);
+        assert_same(&expected, &batch(&plan, &columns, n, &mut scratch), &columns, "windows, again")?;
     }
 
     /// The batched exact reducer against every exact scalar reducer on the IT2 FPD.
