@@ -26,9 +26,12 @@
 //! output column in chunks, with each chunk's grades on the stack and every cell's sums in
 //! registers over groups of 8 points (type-1 weighted averages, IT2 BMM and Nie-Tan), or,
 //! for the reducers that sort (KM, exact, ..), the few fired cells of each point sorted as
-//! the scalar pair kernel sorts them and reduced by the scalar reducer. Triangles and
-//! trapezoids with finite corners are graded in the min form of `select.rs`'s
-//! `trapezoid_min`: fewer operations than the select form, the same bits.
+//! the scalar pair kernel sorts them and reduced by the scalar reducer. The exact reducer
+//! runs over lanes instead: where every point's positive grades lie in two adjacent terms
+//! per axis (the paper's partitions), over each point's 2 x 2 window of cells in an order
+//! fixed when the kernel is chosen (`batch/window.rs`), else over the sorted cells.
+//! Triangles and trapezoids with finite corners are graded in the min form of
+//! `select.rs`'s `trapezoid_min`: fewer operations than the select form, the same bits.
 //!
 //! With the `parallel` feature, [`Plan::par_eval_batch`] splits large batches over rayon's
 //! threads.
@@ -48,8 +51,12 @@ use crate::reduce::{SortedFirings, TypeReducer};
 use crate::rule::Activation;
 use crate::select::{min_form, slopes, trapezoid_min, trapezoid_select, triangle_select, Slopes};
 use crate::system::{NoFire, OutOfRange, SystemType};
+use alloc::boxed::Box;
 use alloc::vec;
 use alloc::vec::Vec;
+use window::Windows;
+
+mod window;
 
 /// Samples per chunk: the width of the lane arrays (eight AVX2 or four AVX-512 registers
 /// of `f64`). Measured on the paper's FPD (benches/peers): 4 and 8 lanes leave the
@@ -108,6 +115,10 @@ pub struct BatchScratch {
     table: Option<TableKernel>,
     /// The rule table's kernel straight from columns to column, when it has one.
     fused: Option<FusedTable>,
+    /// The 2 x 2 windows of a [`FusedTable`] under [`TypeReducer::Exact`], valid when
+    /// `windows_built`.
+    windows: Box<Windows>,
+    windows_built: bool,
     /// True for rule tables without a [`TableKernel`] whose scalar pair kernel applies:
     /// each point is evaluated by [`Plan::eval`].
     pair_per_point: bool,
@@ -221,6 +232,8 @@ impl BatchScratch {
             kernels: vec![OutputKernel::PerPoint; n_outputs],
             table: None,
             fused: None,
+            windows: Box::new(Windows::new()),
+            windows_built: false,
             pair_per_point: false,
             scalar: Scratch::new(plan),
             previous: vec![f64::NAN; n_outputs],
@@ -269,7 +282,8 @@ impl Plan {
         let n = self.check_columns(inputs, outputs)?;
         self.prepare(scratch);
         if let (Some(fused), [output]) = (&scratch.fused, &mut *outputs) {
-            self.eval_fused(fused, inputs, output);
+            let windows = scratch.windows_built.then_some(&*scratch.windows);
+            self.eval_fused(fused, windows, inputs, output);
             return Ok(());
         }
         let mut start = 0;
@@ -390,6 +404,18 @@ impl Plan {
             });
         scratch.table = self.table_kernel(scratch);
         scratch.fused = self.fused_table(scratch);
+        scratch.windows_built = match &scratch.fused {
+            Some(
+                fused @ FusedTable {
+                    output:
+                        FusedOutput::Sorted {
+                            reducer: TypeReducer::Exact,
+                        },
+                    ..
+                },
+            ) => scratch.windows.fill(fused),
+            _ => false,
+        };
         scratch.pair_per_point = scratch.table.is_none()
             && self.outputs.len() == 1
             && self.table.as_ref().is_some_and(|t| t.has_pair_kernel())
@@ -1754,13 +1780,21 @@ impl Plan {
     /// points: grades over the chunk, then the cells over groups of [`FUSED_LANES`] with
     /// the sums in registers.
     #[inline(never)]
-    fn eval_fused(&self, fused: &FusedTable, inputs: &[&[f64]], output: &mut [f64]) {
+    fn eval_fused(
+        &self,
+        fused: &FusedTable,
+        windows: Option<&Windows>,
+        inputs: &[&[f64]],
+        output: &mut [f64],
+    ) {
         let n = output.len();
         // Written before read: each chunk grades the terms its cells load.
         let mut mu_lo = [[ZERO; FUSED_TERMS]; 2];
         let mut mu_hi = [[ZERO; FUSED_TERMS]; 2];
-        // Sorted points for the exact reducer (see `exact_lanes`), written before read.
-        let mut points = [[[ZERO; FusedTable::MAX_CELLS]; 3]; 2];
+        let mut sorted = SortedWork {
+            points: [[[ZERO; FusedTable::MAX_CELLS]; 3]; 2],
+            windows,
+        };
         let mut start = 0;
         while start < n {
             let len = LANES.min(n - start);
@@ -1770,7 +1804,7 @@ impl Plan {
                 start,
                 len,
                 [&mut mu_lo, &mut mu_hi],
-                &mut points,
+                &mut sorted,
             );
             output[start..start + len].copy_from_slice(&y[..len]);
             start += len;
@@ -1787,7 +1821,7 @@ impl Plan {
         start: usize,
         len: usize,
         [mu_lo, mu_hi]: [&mut [[Lane; FUSED_TERMS]; 2]; 2],
-        points: &mut SortedPoints,
+        sorted: &mut SortedWork,
     ) -> Lane {
         debug_assert!((1..=LANES).contains(&len));
         let it2 = !matches!(fused.output, FusedOutput::Weighted { .. });
@@ -1848,7 +1882,7 @@ impl Plan {
             }
         }
         if let FusedOutput::Sorted { reducer } = fused.output {
-            let y = fused.sorted_lanes(reducer, mu_lo, mu_hi, &refused, len, points);
+            let y = fused.sorted_lanes(reducer, mu_lo, mu_hi, &refused, len, sorted);
             return self.fused_policies(y, &refused);
         }
         // 3 and 4. Cells in rule order. Grades are finite and non-negative, so an unfired
@@ -2101,11 +2135,11 @@ impl FusedTable {
         mu_hi: &[[Lane; FUSED_TERMS]; 2],
         refused: &[u64; LANES],
         len: usize,
-        points: &mut SortedPoints,
+        sorted: &mut SortedWork,
     ) -> Lane {
         const MAX: usize = FusedTable::MAX_CELLS;
         if reducer == TypeReducer::Exact {
-            return self.exact_lanes(mu_lo, mu_hi, refused, len, points);
+            return self.exact_lanes(mu_lo, mu_hi, refused, len, sorted);
         }
         let mut y = [f64::NAN; LANES];
         let runs = self.runs(mu_hi);
@@ -2154,23 +2188,30 @@ impl FusedTable {
         y
     }
 
-    /// [`TypeReducer::Exact`] over a chunk: each lane's fired cells sorted at both ends
-    /// (as [`FusedTable::sorted_lanes`]), laid out by step and lane, then `exact_left` and
-    /// `exact_right` of reduce/exact.rs over lanes (the arithmetic of [`exact_search`]).
-    /// Lanes with fewer cells are padded with zero points at the high end, which change
-    /// no sum and repeat the previous candidate, which never wins (ties do not replace).
+    /// [`TypeReducer::Exact`] over a chunk: over 2 x 2 windows ([`Windows::exact_lanes`])
+    /// when every lane's positive grades lie in one; else each lane's fired cells sorted at
+    /// both ends (as [`FusedTable::sorted_lanes`]), laid out by step and lane, then
+    /// `exact_left` and `exact_right` of reduce/exact.rs over lanes (the arithmetic of
+    /// [`exact_search`]). Lanes with fewer cells are padded with zero points at the high
+    /// end, which change no sum and repeat the previous candidate, which never wins (ties
+    /// do not replace).
     fn exact_lanes(
         &self,
         mu_lo: &[[Lane; FUSED_TERMS]; 2],
         mu_hi: &[[Lane; FUSED_TERMS]; 2],
         refused: &[u64; LANES],
         len: usize,
-        points: &mut SortedPoints,
+        sorted: &mut SortedWork,
     ) -> Lane {
         const MAX: usize = FusedTable::MAX_CELLS;
+        let SortedWork { points, windows } = sorted;
+        if let Some(y) = windows.and_then(|windows| windows.exact_lanes(self, mu_lo, mu_hi, points))
+        {
+            return y;
+        }
+        let runs = self.runs(mu_hi);
         let mut n_lane = [0usize; LANES];
         let mut steps = 0;
-        let runs = self.runs(mu_hi);
         for l in 0..len {
             if refused[l] != 0 {
                 continue;
@@ -2201,8 +2242,8 @@ impl FusedTable {
                 }
             }
         }
-        let y_l = exact_end::<true>(&points[0], steps);
-        let y_r = exact_end::<false>(&points[1], steps);
+        let y_l = exact_end::<true>(&points[0], steps, point_lower_sums(&points[0], steps));
+        let y_r = exact_end::<false>(&points[1], steps, point_lower_sums(&points[1], steps));
         let mut y = ZERO;
         for l in 0..LANES {
             let valid = !y_l[l].is_nan() && !y_r[l].is_nan();
@@ -2219,11 +2260,28 @@ impl FusedTable {
 /// Each lane's sorted points, indexed by end (left, right), `(c, lo, hi)` and step.
 type SortedPoints = [[[Lane; FusedTable::MAX_CELLS]; 3]; 2];
 
-/// `exact_left` (`LEFT`) or `exact_right` of reduce/exact.rs over lanes whose sorted points
-/// are `points` = `(c, lo, hi)` by step, `steps` of them: [`exact_search`] with the points
-/// taken per lane instead of per rule.
-fn exact_end<const LEFT: bool>(points: &[[Lane; FusedTable::MAX_CELLS]; 3], steps: usize) -> Lane {
-    let [c, lo, hi] = points;
+/// Working memory of [`FusedOutput::Sorted`] in a fused chunk.
+struct SortedWork<'a> {
+    /// For the exact reducer (see [`FusedTable::exact_lanes`]), written before read.
+    points: SortedPoints,
+    /// The exact reducer's windows, when the table has them.
+    windows: Option<&'a Windows>,
+}
+
+/// The all-lower sums of an end over lanes (see [`exact_end`]) and their quotient, the
+/// first candidate of both ends.
+#[derive(Clone, Copy)]
+struct LowerSums {
+    num: Lane,
+    den: Lane,
+    y: Lane,
+}
+
+/// The [`LowerSums`] `(sum lo c, sum lo)` over lanes whose sorted points are `points` =
+/// `(c, lo, hi)` by step, `steps` of them, in step order.
+#[inline]
+fn point_lower_sums(points: &[[Lane; FusedTable::MAX_CELLS]; 3], steps: usize) -> LowerSums {
+    let [c, lo, _] = points;
     let (mut num, mut den) = (ZERO, ZERO);
     for step in 0..steps {
         for l in 0..LANES {
@@ -2231,10 +2289,32 @@ fn exact_end<const LEFT: bool>(points: &[[Lane; FusedTable::MAX_CELLS]; 3], step
             den[l] += lo[step][l];
         }
     }
+    let mut y = ZERO;
+    for l in 0..LANES {
+        y[l] = num[l] / den[l];
+    }
+    LowerSums { num, den, y }
+}
+
+/// `exact_left` (`LEFT`) or `exact_right` of reduce/exact.rs over lanes whose sorted points
+/// are `points` = `(c, lo, hi)` by step, `steps` of them, from their all-lower sums
+/// `lower` ([`point_lower_sums`], which both ends share when their points are the same):
+/// [`exact_search`] with the points taken per lane instead of per rule.
+fn exact_end<const LEFT: bool>(
+    points: &[[Lane; FusedTable::MAX_CELLS]; 3],
+    steps: usize,
+    lower: LowerSums,
+) -> Lane {
+    let [c, lo, hi] = points;
+    let LowerSums {
+        mut num,
+        mut den,
+        y: first,
+    } = lower;
     let mut best = ZERO;
     let mut found = [0u64; LANES];
     for l in 0..LANES {
-        let v = num[l] / den[l];
+        let v = first[l];
         let valid = !v.is_nan();
         let none = if LEFT {
             f64::INFINITY
@@ -2258,6 +2338,9 @@ fn exact_end<const LEFT: bool>(points: &[[Lane; FusedTable::MAX_CELLS]; 3], step
             found[l] |= u64::from(better);
         }
     }
+    // The right end's all-upper quotient, kept for its fallback (NaN when there are no
+    // steps: then the sums are 0 and the result NaN anyway).
+    let mut all_upper = [f64::NAN; LANES];
     if !LEFT && steps > 0 {
         for l in 0..LANES {
             let d = hi[0][l] - lo[0][l];
@@ -2267,6 +2350,7 @@ fn exact_end<const LEFT: bool>(points: &[[Lane; FusedTable::MAX_CELLS]; 3], step
             let better = v > best[l];
             best[l] = if better { v } else { best[l] };
             found[l] |= u64::from(better);
+            all_upper[l] = v;
         }
     }
     let mut y = ZERO;
@@ -2278,7 +2362,7 @@ fn exact_end<const LEFT: bool>(points: &[[Lane; FusedTable::MAX_CELLS]; 3], step
             f64::NAN
         } else {
             // exact_right's "upper grades everywhere".
-            num[l] / den[l]
+            all_upper[l]
         };
         y[l] = if valid { v } else { f64::NAN };
     }
