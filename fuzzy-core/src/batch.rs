@@ -119,6 +119,9 @@ pub struct BatchScratch {
     /// `windows_built`.
     windows: Box<Windows>,
     windows_built: bool,
+    /// Each lane's sorted points for the fused sorted reducers, kept here: zeroing 24 KB
+    /// on the stack at every call cost small batches of every fused table.
+    sorted_points: Box<SortedPoints>,
     /// True for rule tables without a [`TableKernel`] whose scalar pair kernel applies:
     /// each point is evaluated by [`Plan::eval`].
     pair_per_point: bool,
@@ -234,6 +237,7 @@ impl BatchScratch {
             fused: None,
             windows: Box::new(Windows::new()),
             windows_built: false,
+            sorted_points: Box::new([[[ZERO; FusedTable::MAX_CELLS]; 3]; 2]),
             pair_per_point: false,
             scalar: Scratch::new(plan),
             previous: vec![f64::NAN; n_outputs],
@@ -282,8 +286,11 @@ impl Plan {
         let n = self.check_columns(inputs, outputs)?;
         self.prepare(scratch);
         if let (Some(fused), [output]) = (&scratch.fused, &mut *outputs) {
-            let windows = scratch.windows_built.then_some(&*scratch.windows);
-            self.eval_fused(fused, windows, inputs, output);
+            let sorted = SortedWork {
+                points: &mut scratch.sorted_points,
+                windows: scratch.windows_built.then_some(&*scratch.windows),
+            };
+            self.eval_fused(fused, sorted, inputs, output);
             return Ok(());
         }
         let mut start = 0;
@@ -1783,7 +1790,7 @@ impl Plan {
     fn eval_fused(
         &self,
         fused: &FusedTable,
-        windows: Option<&Windows>,
+        mut sorted: SortedWork<'_>,
         inputs: &[&[f64]],
         output: &mut [f64],
     ) {
@@ -1791,10 +1798,6 @@ impl Plan {
         // Written before read: each chunk grades the terms its cells load.
         let mut mu_lo = [[ZERO; FUSED_TERMS]; 2];
         let mut mu_hi = [[ZERO; FUSED_TERMS]; 2];
-        let mut sorted = SortedWork {
-            points: [[[ZERO; FusedTable::MAX_CELLS]; 3]; 2],
-            windows,
-        };
         let mut start = 0;
         while start < n {
             let len = LANES.min(n - start);
@@ -2263,7 +2266,7 @@ type SortedPoints = [[[Lane; FusedTable::MAX_CELLS]; 3]; 2];
 /// Working memory of [`FusedOutput::Sorted`] in a fused chunk.
 struct SortedWork<'a> {
     /// For the exact reducer (see [`FusedTable::exact_lanes`]), written before read.
-    points: SortedPoints,
+    points: &'a mut SortedPoints,
     /// The exact reducer's windows, when the table has them.
     windows: Option<&'a Windows>,
 }
