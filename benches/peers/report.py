@@ -18,6 +18,8 @@ for line in open(work + "/results.txt"):
         _, engine, system, mode, n, ns = line.split()
         samples.setdefault((engine, system, mode), (int(n), []))[1].append(float(ns))
 results = {key: (n, float(np.median(v))) for key, (n, v) in samples.items()}
+# The fastest round, shown beside the goals: interference on a shared machine only adds time.
+fastest = {key: (n, float(np.min(v))) for key, (n, v) in samples.items()}
 rounds = max(len(v) for _, v in samples.values())
 load_after = [l for l in open(work + "/results.txt") if l.startswith("load after")]
 
@@ -65,8 +67,8 @@ for name, ref, col, cols, tol, why in CHECKS:
     agreement.append((name, ref, col, worst, tol, why, "ok" if ok else "MISMATCH"))
 
 
-def ns(engine, system, mode):
-    return results.get((engine, system, mode), (None, None))[1]
+def ns(engine, system, mode, table=None):
+    return (results if table is None else table).get((engine, system, mode), (None, None))[1]
 
 
 def run(cmd):
@@ -132,28 +134,40 @@ for (engine, system, mode), (n, t) in rows:
     w("| %s | %s | %s | %d | %.1f | %s | %s |" % (system, engine, mode, n, t, "" if engine == "ours" or ref is None else "%.1f" % ref, ratio))
 w("")
 
-def goal(text, value, target_ratio, better_is_more=True):
+def goal(text, value, target_ratio, better_is_more=True, best=None):
     if value is None:
-        return "| %s | not measured | %s | not met |" % (text, target_ratio)
+        return "| %s | not measured | | %s | not met |" % (text, target_ratio)
     met = value >= target_ratio if better_is_more else value <= target_ratio
-    return "| %s | %.2fx | %s | %s |" % (text, value, ("≥ %gx" if better_is_more else "≤ %gx") % target_ratio, "**met**" if met else "**not met**")
+    best = "" if best is None else "%.2fx" % best
+    return "| %s | %.2fx | %s | %s | %s |" % (text, value, best, ("≥ %gx" if better_is_more else "≤ %gx") % target_ratio, "**met**" if met else "**not met**")
 
 def ratio(a, b):
     return None if a is None or b is None else a / b
 
+def ratio_pair(peer, ours):
+    """The ratio of the medians over rounds, and of the fastest rounds."""
+    (pe, ps, pm), (oe, os_, om) = peer, ours
+    return dict(value=ratio(ns(pe, ps, pm), ns(oe, os_, om)),
+                best=ratio(ns(pe, ps, pm, fastest), ns(oe, os_, om, fastest)))
+
 w("## Goals of issue 4")
 w("")
-w("| goal | measured | target | |")
-w("|---|---|---|---|")
-w(goal("T1 FPD one at a time: fuzzylite C++ / ours", ratio(ns("fuzzylite", "t1_fpd", "single"), ns("ours", "t1_fpd", "single")), 100))
-w(goal("Mamdani tipper (resolution 100) one at a time: fuzzylite C++ / ours", ratio(ns("fuzzylite", "tipper", "single"), ns("ours", "tipper", "single")), 20))
-w(goal("IT2 FPD KM one at a time: pyit2fls / ours", ratio(ns("pyit2fls", "it2_fpd_km", "single"), ns("ours", "it2_fpd_km", "single")), 5000))
-w("| IT2 FPD KM one at a time: Juzzy / ours | not measured (Java, no registry) | ≥ 40x | unknown |")
-w(goal("batch T1 FPD: plain C loop / ours (1 thread)", ratio(ns("c", "t1_fpd", "batch"), ns("ours", "t1_fpd", "batch1")), 1))
-w(goal("batch T1 FPD (stretch): strength-reduced C / ours", ratio(ns("c", "t1_fpd", "batch_sr"), ns("ours", "t1_fpd", "batch1")), 1))
-w(goal("batch IT2-BMM FPD: plain C loop / ours (1 thread)", ratio(ns("c", "it2_fpd_bmm", "batch"), ns("ours", "it2_fpd_bmm", "batch1")), 1))
-w(goal("batch IT2-BMM FPD (stretch): strength-reduced C / ours", ratio(ns("c", "it2_fpd_bmm", "batch_sr"), ns("ours", "it2_fpd_bmm", "batch1")), 1))
-w(goal("batch exact IT2 / batch BMM (1 thread)", ratio(ns("ours", "it2_fpd_exact", "batch1"), ns("ours", "it2_fpd_bmm", "batch1")), 3, better_is_more=False))
+w("Judged on the medians over the rounds. The fastest rounds are shown beside them: on this")
+w("machine our one-at-a-time figures are bimodal from one process to the next (the T1 FPD ran")
+w("at about 35 or about 58 ns per call in otherwise identical runs, with or without address")
+w("randomization), while fuzzylite's varied by less than 20%; the cause is not known yet.")
+w("")
+w("| goal | measured (median of rounds) | fastest rounds | target | |")
+w("|---|---|---|---|---|")
+w(goal("T1 FPD one at a time: fuzzylite C++ / ours", target_ratio=100, **ratio_pair(("fuzzylite", "t1_fpd", "single"), ("ours", "t1_fpd", "single"))))
+w(goal("Mamdani tipper (resolution 100) one at a time: fuzzylite C++ / ours", target_ratio=20, **ratio_pair(("fuzzylite", "tipper", "single"), ("ours", "tipper", "single"))))
+w(goal("IT2 FPD KM one at a time: pyit2fls / ours", target_ratio=5000, **ratio_pair(("pyit2fls", "it2_fpd_km", "single"), ("ours", "it2_fpd_km", "single"))))
+w("| IT2 FPD KM one at a time: Juzzy / ours | not measured (Java, no registry) | | ≥ 40x | unknown |")
+w(goal("batch T1 FPD: plain C loop / ours (1 thread)", target_ratio=1, **ratio_pair(("c", "t1_fpd", "batch"), ("ours", "t1_fpd", "batch1"))))
+w(goal("batch T1 FPD (stretch): strength-reduced C / ours", target_ratio=1, **ratio_pair(("c", "t1_fpd", "batch_sr"), ("ours", "t1_fpd", "batch1"))))
+w(goal("batch IT2-BMM FPD: plain C loop / ours (1 thread)", target_ratio=1, **ratio_pair(("c", "it2_fpd_bmm", "batch"), ("ours", "it2_fpd_bmm", "batch1"))))
+w(goal("batch IT2-BMM FPD (stretch): strength-reduced C / ours", target_ratio=1, **ratio_pair(("c", "it2_fpd_bmm", "batch_sr"), ("ours", "it2_fpd_bmm", "batch1"))))
+w(goal("batch exact IT2 / batch BMM (1 thread)", target_ratio=3, better_is_more=False, **ratio_pair(("ours", "it2_fpd_exact", "batch1"), ("ours", "it2_fpd_bmm", "batch1"))))
 w("")
 w("### Where the gaps are")
 w("")
