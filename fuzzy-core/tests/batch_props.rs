@@ -643,6 +643,18 @@ proptest! {
         assert_same(&scalar(&dense, &columns, n), &scalar(&plan, &columns, n), &columns, "table vs dense")?;
         let mut scratch = BatchScratch::new(&plan);
         assert_same(&scalar(&plan, &columns, n), &batch(&plan, &columns, n, &mut scratch), &columns, "batch vs table")?;
+        // The reductions too, switch points included: the windows' compile-time orders
+        // against the recording path's sort.
+        let (mut s_fast, mut s_rec) = (Scratch::new(&plan), Scratch::new(&plan));
+        s_rec.set_recording(true);
+        let (mut a, mut b) = ([0.0], [0.0]);
+        for k in 0..n {
+            let point = [columns[0][k], columns[1][k]];
+            plan.eval(&point, &mut s_fast, &mut a);
+            plan.eval(&point, &mut s_rec, &mut b);
+            let (r, q) = (s_fast.reduced(0), s_rec.reduced(0));
+            prop_assert!(same(r.y_l, q.y_l) && same(r.y_r, q.y_r) && r.l == q.l && r.r == q.r, "reduced at {point:?}: {r:?} vs {q:?}");
+        }
     }
 
     /// The fused two-input table kernels (and the paths next to them) against scalar

@@ -69,9 +69,9 @@ struct CosTable {
     /// Indexed by cell: rank in the ascending order of right consequent ends, and that end.
     right_rank: Vec<u32>,
     right_c: Vec<f64>,
-    /// When both axes of the pair are `pairwise`, indexed by window (see
-    /// `window_orders` in pair.rs): the window's four cells in each sorted order.
-    windows: Vec<[[u8; 4]; 2]>,
+    /// When both axes of the pair are `pairwise`, indexed by window and end (see
+    /// `window_orders` in pair.rs): the window's four cells in that end's sorted order.
+    windows: Vec<[pair::WindowOrder; 2]>,
 }
 
 impl Axis {

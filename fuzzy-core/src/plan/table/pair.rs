@@ -334,6 +334,16 @@ impl Fired {
     }
 }
 
+/// One end's sorted order of a window's four cells (see [`window_orders`]), with each
+/// cell's consequent end and rank in that order: read without lookups per call.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct WindowOrder {
+    /// Cells numbered as [`window_cells`] writes them, ascending by rank.
+    cells: [u8; 4],
+    c: [f64; 4],
+    rank: [u32; 4],
+}
+
 /// For each window of two `pairwise` axes, its four cells (numbered `2 * a + b` for the
 /// outer term `start + a` and the inner term `start + b`, as [`window_cells`] writes them)
 /// in the ascending order of the left ends and of the right ends. Empty unless both axes
@@ -343,7 +353,7 @@ pub(super) fn window_orders(
     nest: &[u32],
     stride: &[u32],
     cos: &CosTable,
-) -> Vec<[[u8; 4]; 2]> {
+) -> Vec<[WindowOrder; 2]> {
     // A window's unfired cells add `0 * c` to the point reducers' sums: zeros only where
     // `c` is finite.
     let finite = cos.left_c.iter().chain(&cos.right_c).all(|c| c.is_finite());
@@ -357,12 +367,19 @@ pub(super) fn window_orders(
         for j in 0..pair[inner].terms - 1 {
             let cell =
                 |p: u8| (i + usize::from(p / 2)) * s_outer + (j + usize::from(p % 2)) * s_inner;
-            let order = |rank: &[u32]| {
-                let mut order = [0, 1, 2, 3];
-                order.sort_by_key(|&p| rank.get(cell(p)).copied().unwrap_or(u32::MAX));
-                order
+            let order = |rank: &[u32], ends: &[f64]| {
+                let mut cells = [0, 1, 2, 3];
+                cells.sort_by_key(|&p| rank.get(cell(p)).copied().unwrap_or(u32::MAX));
+                WindowOrder {
+                    cells,
+                    c: cells.map(|p| ends.get(cell(p)).copied().unwrap_or(f64::NAN)),
+                    rank: cells.map(|p| rank.get(cell(p)).copied().unwrap_or(u32::MAX)),
+                }
             };
-            orders.push([order(&cos.left_rank), order(&cos.right_rank)]);
+            orders.push([
+                order(&cos.left_rank, &cos.left_c),
+                order(&cos.right_rank, &cos.right_c),
+            ]);
         }
     }
     orders
@@ -503,6 +520,15 @@ fn pair_cos(
             return Some(y);
         }
     }
+    if let Some(orders) = window.and_then(|w| cos.windows.get(w)) {
+        return Some(window_reduce(
+            orders,
+            reducer,
+            w_lo,
+            w_hi,
+            &mut scratch.reduced[0],
+        ));
+    }
     let [left_c, left_lo, left_hi, right_c, right_lo, right_hi] = &mut scratch.sorted;
     let (kept_left, kept_right) = (&mut scratch.kept_left, &mut scratch.kept_right);
     let sides = [
@@ -523,30 +549,13 @@ fn pair_cos(
             &mut *kept_right,
         ),
     ];
-    let mut n_kept = n;
-    for (side, (rank, c, out_c, out_lo, out_hi, kept)) in sides.into_iter().enumerate() {
+    for (rank, c, out_c, out_lo, out_hi, kept) in sides {
         let (out_c, out_lo, out_hi, kept) = (
             &mut out_c[..n],
             &mut out_lo[..n],
             &mut out_hi[..n],
             &mut kept[..n],
         );
-        // A window's cells come in the order found at compile time; the unfired ones
-        // are written and then overwritten (the count moves only past a fired cell).
-        if let Some(order) = window.and_then(|w| cos.windows.get(w)) {
-            let mut m = 0;
-            for &p in &order[side] {
-                let (p, at) = (usize::from(p) % 4, m % 4);
-                let cell = cells[p] as usize;
-                out_c[at] = c[cell];
-                out_lo[at] = w_lo[p];
-                out_hi[at] = w_hi[p];
-                kept[at] = rank[cell];
-                m += usize::from(w_hi[p] != 0.0);
-            }
-            n_kept = m;
-            continue;
-        }
         // Kept points in each sorted order. A pair has at most 64 cells, so each order's
         // ranks of the fired cells fit in one bitmask, which lists them ascending with no
         // comparisons.
@@ -567,7 +576,6 @@ fn pair_cos(
             kept[m] = r;
         }
     }
-    let n = n_kept;
     // Reduced in place, for the same reason.
     let out = &mut scratch.reduced[0];
     reducer.reduce_into(
@@ -583,4 +591,49 @@ fn pair_cos(
     );
     super::infer::full_switches_in_place(out, &kept_left[..n], &kept_right[..n]);
     Some(out.y)
+}
+
+/// [`pair_cos`]'s sorted reduction of a window's cells (numbered as [`window_cells`]
+/// writes them, unfired ones included), in the orders found at compile time, on the stack:
+/// each end's fired cells are laid out in order (an unfired one is written and then
+/// overwritten, the count moves only past a fired cell), reduced into `out`, and the switch
+/// points mapped to full ranks. Returns `y`.
+#[inline(always)]
+fn window_reduce(
+    orders: &[WindowOrder; 2],
+    reducer: TypeReducer,
+    w_lo: &[f64; MAX_CELLS],
+    w_hi: &[f64; MAX_CELLS],
+    out: &mut Reduced,
+) -> f64 {
+    let mut points = [[[0.0; 4]; 3]; 2];
+    let mut kept = [[0u32; 4]; 2];
+    let mut n = 0;
+    for (side, order) in orders.iter().enumerate() {
+        let mut m = 0;
+        for step in 0..4 {
+            let (p, at) = (usize::from(order.cells[step]) % 4, m % 4);
+            points[side][0][at] = order.c[step];
+            points[side][1][at] = w_lo[p];
+            points[side][2][at] = w_hi[p];
+            kept[side][at] = order.rank[step];
+            m += usize::from(w_hi[p] != 0.0);
+        }
+        n = m;
+    }
+    let [[left_c, left_lo, left_hi], [right_c, right_lo, right_hi]] = &points;
+    let n = n.clamp(1, 4);
+    reducer.reduce_into(
+        &SortedFirings {
+            left_c: &left_c[..n],
+            left_lo: &left_lo[..n],
+            left_hi: &left_hi[..n],
+            right_c: &right_c[..n],
+            right_lo: &right_lo[..n],
+            right_hi: &right_hi[..n],
+        },
+        out,
+    );
+    super::infer::full_switches_in_place(out, &kept[0][..n], &kept[1][..n]);
+    out.y
 }
