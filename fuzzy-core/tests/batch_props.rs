@@ -648,8 +648,8 @@ proptest! {
         let (mut s_fast, mut s_rec) = (Scratch::new(&plan), Scratch::new(&plan));
         s_rec.set_recording(true);
         let (mut a, mut b) = ([0.0], [0.0]);
-        for k in 0..n {
-            let point = [columns[0][k], columns[1][k]];
+        for (&x0, &x1) in columns[0].iter().zip(&columns[1]) {
+            let point = [x0, x1];
             plan.eval(&point, &mut s_fast, &mut a);
             plan.eval(&point, &mut s_rec, &mut b);
             let (r, q) = (s_fast.reduced(0), s_rec.reduced(0));
