@@ -296,6 +296,35 @@ impl TypeReducer {
         };
     }
 
+    /// [`TypeReducer::reduce_into`] of the first `n` of four points per end (`1 <= n <= 4`),
+    /// indexed by end, `(c, lo, hi)` and point; the points past `n` are padding of grade 0
+    /// at `c[n - 1]`. Karnik-Mendel then runs on constant-length arrays (see
+    /// `km_both_of_four`); the results are those of `reduce_into` on the `n` points.
+    pub(crate) fn reduce_four_into(
+        &self,
+        points: &[[[f64; 4]; 3]; 2],
+        n: usize,
+        out: &mut Reduced,
+    ) {
+        let [[lc, llo, lhi], [rc, rlo, rhi]] = points;
+        if let TypeReducer::KarnikMendel = self {
+            let ((y_l, l), (y_r, r)) = km::km_both_of_four([lc, llo, lhi], [rc, rlo, rhi], n);
+            *out = interval(y_l, l, y_r, r);
+            return;
+        }
+        self.reduce_into(
+            &SortedFirings {
+                left_c: &lc[..n],
+                left_lo: &llo[..n],
+                left_hi: &lhi[..n],
+                right_c: &rc[..n],
+                right_lo: &rlo[..n],
+                right_hi: &rhi[..n],
+            },
+            out,
+        );
+    }
+
     /// True for the point reducers (Nie-Tan, BMM, LBMM): they need no sorted points (see
     /// [`TypeReducer::reduce_unsorted`]).
     #[must_use]

@@ -25,14 +25,14 @@ use super::{left_at, right_at, switch_index};
 /// and falls back to [`exact_left`] past the cap, or on a 0/0 (a switch point with no weight),
 /// or on NaN input.
 pub(super) fn km_from_left(c: &[f64], lo: &[f64], hi: &[f64], k: u32) -> (f64, u32) {
-    let side = Side::<true> { c, lo, hi };
+    let side = Side::<true>::new(c, lo, hi);
     side.finish(side.run(side.from(k)))
 }
 
 /// KM Steps 2 to 5 from the switch point `k`, for the right end (mirror of
 /// [`km_from_left`]: `y` strictly increases while the switch point changes).
 pub(super) fn km_from_right(c: &[f64], lo: &[f64], hi: &[f64], k: u32) -> (f64, u32) {
-    let side = Side::<false> { c, lo, hi };
+    let side = Side::<false>::new(c, lo, hi);
     side.finish(side.run(side.from(k)))
 }
 
@@ -60,16 +60,23 @@ pub(super) fn km_both(
     [lc, llo, lhi]: [&[f64]; 3],
     [rc, rlo, rhi]: [&[f64]; 3],
 ) -> ((f64, u32), (f64, u32)) {
-    let left = Side::<true> {
-        c: lc,
-        lo: llo,
-        hi: lhi,
-    };
-    let right = Side::<false> {
-        c: rc,
-        lo: rlo,
-        hi: rhi,
-    };
+    km_sides(Side::new(lc, llo, lhi), Side::new(rc, rlo, rhi))
+}
+
+/// [`km_both`] on the first `n` of four points per end (`1 <= n <= 4`), the rest padded
+/// with points of grade 0 at `c[n - 1]` (see [`Side::padded`]): with the length a constant,
+/// every loop unrolls. The same results, bit for bit.
+pub(super) fn km_both_of_four(
+    [lc, llo, lhi]: [&[f64; 4]; 3],
+    [rc, rlo, rhi]: [&[f64; 4]; 3],
+    n: usize,
+) -> ((f64, u32), (f64, u32)) {
+    km_sides(Side::padded(lc, llo, lhi, n), Side::padded(rc, rlo, rhi, n))
+}
+
+/// [`km_both`] on its two ends.
+#[inline(always)]
+fn km_sides(left: Side<'_, true>, right: Side<'_, false>) -> ((f64, u32), (f64, u32)) {
     let (mut l, mut r) = (left.start(), right.start());
     while l.running() || r.running() {
         l = left.step(l);
@@ -84,6 +91,8 @@ struct Side<'a, const LEFT: bool> {
     c: &'a [f64],
     lo: &'a [f64],
     hi: &'a [f64],
+    /// The points given; any after them are padding (see [`Side::padded`]).
+    n: usize,
 }
 
 /// Where one end's KM iteration stands.
@@ -107,7 +116,30 @@ impl Km {
     }
 }
 
-impl<const LEFT: bool> Side<'_, LEFT> {
+impl<'a, const LEFT: bool> Side<'a, LEFT> {
+    #[inline(always)]
+    fn new(c: &'a [f64], lo: &'a [f64], hi: &'a [f64]) -> Self {
+        Side {
+            c,
+            lo,
+            hi,
+            n: c.len(),
+        }
+    }
+
+    /// The first `n` points followed by padding: points of grade 0 at the last end
+    /// `c[n - 1]`. The iteration is the same to the bit: zero grades add exact zeros to
+    /// every sum (the ends are finite), and a padding point counts in a switch search only
+    /// where `y >= c[n - 1]`, where the switch point is the last one anyway (a switch point
+    /// past it gives the same sums, and `finish` reports it as `n - 1`).
+    #[inline(always)]
+    fn padded(c: &'a [f64], lo: &'a [f64], hi: &'a [f64], n: usize) -> Self {
+        debug_assert!((1..=c.len()).contains(&n));
+        debug_assert!(c[n..].iter().all(|&x| x == c[n - 1]));
+        debug_assert!(lo[n..].iter().chain(&hi[n..]).all(|&w| w == 0.0));
+        Side { c, lo, hi, n }
+    }
+
     /// `y` at switch point `k` (see [`left_at`], [`right_at`]).
     #[inline(always)]
     fn at(&self, k: u32) -> f64 {
@@ -137,7 +169,7 @@ impl<const LEFT: bool> Side<'_, LEFT> {
         Km::Running {
             y,
             k,
-            rounds: self.c.len() + 2,
+            rounds: self.n + 2,
         }
     }
 
@@ -181,10 +213,12 @@ impl<const LEFT: bool> Side<'_, LEFT> {
 
     #[inline(always)]
     fn finish(&self, km: Km) -> (f64, u32) {
+        let n = self.n;
+        let (c, lo, hi) = (&self.c[..n], &self.lo[..n], &self.hi[..n]);
         match km {
-            Km::Done(y, k) => (y, k),
-            _ if LEFT => exact_left(self.c, self.lo, self.hi),
-            _ => exact_right(self.c, self.lo, self.hi),
+            Km::Done(y, k) => (y, k.min(n as u32 - 1)),
+            _ if LEFT => exact_left(c, lo, hi),
+            _ => exact_right(c, lo, hi),
         }
     }
 }

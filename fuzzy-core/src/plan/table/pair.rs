@@ -621,19 +621,14 @@ fn window_reduce(
         }
         n = m;
     }
-    let [[left_c, left_lo, left_hi], [right_c, right_lo, right_hi]] = &points;
     let n = n.clamp(1, 4);
-    reducer.reduce_into(
-        &SortedFirings {
-            left_c: &left_c[..n],
-            left_lo: &left_lo[..n],
-            left_hi: &left_hi[..n],
-            right_c: &right_c[..n],
-            right_lo: &right_lo[..n],
-            right_hi: &right_hi[..n],
-        },
-        out,
-    );
+    // Padding past the fired cells (see `TypeReducer::reduce_four_into`).
+    for [c, lo, hi] in &mut points {
+        for at in n..4 {
+            (c[at], lo[at], hi[at]) = (c[n - 1], 0.0, 0.0);
+        }
+    }
+    reducer.reduce_four_into(&points, n, out);
     super::infer::full_switches_in_place(out, &kept[0][..n], &kept[1][..n]);
     out.y
 }
