@@ -1276,6 +1276,12 @@ fn exact_lanes(cos: &CosPoints, scratch: &BatchScratch) -> Lane {
         lower_sums(&cos.right_rule, &cos.right_c, scratch)
     };
     let y_r = exact_search::<false>(&cos.right_rule, &cos.right_c, scratch, num, den);
+    midpoints(&y_l, &y_r)
+}
+
+/// `(y_l + y_r) / 2` over lanes, NaN where either end is (`interval` in reduce.rs).
+#[inline]
+pub(crate) fn midpoints(y_l: &Lane, y_r: &Lane) -> Lane {
     let mut y = ZERO;
     for l in 0..LANES {
         let valid = !y_l[l].is_nan() && !y_r[l].is_nan();
@@ -2177,16 +2183,9 @@ impl FusedTable {
                 }
             }
             let [[left_c, left_lo, left_hi], [right_c, right_lo, right_hi]] = &sorted;
-            y[l] = reducer
-                .reduce(&SortedFirings {
-                    left_c: &left_c[..n],
-                    left_lo: &left_lo[..n],
-                    left_hi: &left_hi[..n],
-                    right_c: &right_c[..n],
-                    right_lo: &right_lo[..n],
-                    right_hi: &right_hi[..n],
-                })
-                .y;
+            let firings =
+                SortedFirings::first(n, [left_c, left_lo, left_hi], [right_c, right_lo, right_hi]);
+            y[l] = reducer.reduce(&firings).y;
         }
         y
     }
@@ -2247,16 +2246,7 @@ impl FusedTable {
         }
         let y_l = exact_end::<true>(&points[0], steps, point_lower_sums(&points[0], steps));
         let y_r = exact_end::<false>(&points[1], steps, point_lower_sums(&points[1], steps));
-        let mut y = ZERO;
-        for l in 0..LANES {
-            let valid = !y_l[l].is_nan() && !y_r[l].is_nan();
-            y[l] = if valid {
-                0.5 * (y_l[l] + y_r[l])
-            } else {
-                f64::NAN
-            };
-        }
-        y
+        midpoints(&y_l, &y_r)
     }
 }
 

@@ -90,6 +90,26 @@ pub struct SortedFirings<'a> {
     pub right_hi: &'a [f64],
 }
 
+impl<'a> SortedFirings<'a> {
+    /// The first `n` points of each end's `[c, lo, hi]`, as plans keep them in fixed-size
+    /// buffers.
+    #[inline(always)]
+    pub(crate) fn first(
+        n: usize,
+        [lc, llo, lhi]: [&'a [f64]; 3],
+        [rc, rlo, rhi]: [&'a [f64]; 3],
+    ) -> Self {
+        SortedFirings {
+            left_c: &lc[..n],
+            left_lo: &llo[..n],
+            left_hi: &lhi[..n],
+            right_c: &rc[..n],
+            right_lo: &rlo[..n],
+            right_hi: &rhi[..n],
+        }
+    }
+}
+
 /// The result of type reduction.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Reduced {
@@ -313,14 +333,7 @@ impl TypeReducer {
             return;
         }
         self.reduce_into(
-            &SortedFirings {
-                left_c: &lc[..n],
-                left_lo: &llo[..n],
-                left_hi: &lhi[..n],
-                right_c: &rc[..n],
-                right_lo: &rlo[..n],
-                right_hi: &rhi[..n],
-            },
+            &SortedFirings::first(n, [lc, llo, lhi], [rc, rlo, rhi]),
             out,
         );
     }

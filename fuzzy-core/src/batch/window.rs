@@ -11,7 +11,8 @@
 //! ends are those of `exact_left` / `exact_right` over the fired cells alone.
 
 use super::{
-    exact_end, point_lower_sums, FusedTable, Lane, SortedPoints, FUSED_TERMS, LANES, ZERO,
+    exact_end, midpoints, point_lower_sums, FusedTable, Lane, SortedPoints, FUSED_TERMS, LANES,
+    ZERO,
 };
 
 /// Cells per window.
@@ -139,16 +140,7 @@ impl Windows {
         };
         let y_l = exact_end::<true>(&points[0], CELLS, left_lower);
         let y_r = exact_end::<false>(&points[right], CELLS, right_lower);
-        let mut y = ZERO;
-        for l in 0..LANES {
-            let valid = !y_l[l].is_nan() && !y_r[l].is_nan();
-            y[l] = if valid {
-                0.5 * (y_l[l] + y_r[l])
-            } else {
-                f64::NAN
-            };
-        }
-        Some(y)
+        Some(midpoints(&y_l, &y_r))
     }
 
     /// Each lane's 4 points `(c, lo, hi)` at one end in its window `win`, in the window's

@@ -29,6 +29,31 @@ pub(crate) enum SlotGrade {
     General,
 }
 
+impl SlotGrade {
+    /// A triangle or trapezoid as the trapezoid `[a, b, c, d]` (a triangle is `[a, b, b, c]`),
+    /// its height and slopes; `None` for [`SlotGrade::General`].
+    pub(crate) fn as_trapezoid(&self) -> Option<([f64; 4], f64, Slopes)> {
+        match *self {
+            SlotGrade::Triangle {
+                a,
+                b,
+                c,
+                height,
+                slopes,
+            } => Some(([a, b, b, c], height, slopes)),
+            SlotGrade::Trapezoid {
+                a,
+                b,
+                c,
+                d,
+                height,
+                slopes,
+            } => Some(([a, b, c, d], height, slopes)),
+            SlotGrade::General => None,
+        }
+    }
+}
+
 /// How [`Plan::grade`] evaluates the term of a slot: type-1 triangles and trapezoids with
 /// finite feet by one branch-free kernel (a triangle is the trapezoid `[a, b, b, c]`), the
 /// rest, and every term of an IT2 plan, by [`IntervalMf::eval`].
@@ -86,23 +111,8 @@ fn slot_kernel(grade: SlotGrade) -> SlotKernel {
         widths: [1.0; 2],
         height: 0.0,
     };
-    let ([a, b, c, d], height, slopes) = match grade {
-        SlotGrade::Triangle {
-            a,
-            b,
-            c,
-            height,
-            slopes,
-        } => ([a, b, b, c], height, slopes),
-        SlotGrade::Trapezoid {
-            a,
-            b,
-            c,
-            d,
-            height,
-            slopes,
-        } => ([a, b, c, d], height, slopes),
-        SlotGrade::General => return general,
+    let Some(([a, b, c, d], height, slopes)) = grade.as_trapezoid() else {
+        return general;
     };
     if !(a.is_finite() && d.is_finite()) {
         return general;

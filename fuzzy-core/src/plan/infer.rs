@@ -392,17 +392,9 @@ impl Plan {
             kept_right,
         );
         let out = &mut scratch.reduced[output_idx];
-        reducer.reduce_into(
-            &SortedFirings {
-                left_c: &left_c[..m],
-                left_lo: &left_lo[..m],
-                left_hi: &left_hi[..m],
-                right_c: &right_c[..m],
-                right_lo: &right_lo[..m],
-                right_hi: &right_hi[..m],
-            },
-            out,
-        );
+        let firings =
+            SortedFirings::first(m, [left_c, left_lo, left_hi], [right_c, right_lo, right_hi]);
+        reducer.reduce_into(&firings, out);
         full_switches_in_place(out, &kept_left[..m], &kept_right[..m]);
         out.y
     }

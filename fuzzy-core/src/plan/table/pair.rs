@@ -578,17 +578,9 @@ fn pair_cos(
     }
     // Reduced in place, for the same reason.
     let out = &mut scratch.reduced[0];
-    reducer.reduce_into(
-        &SortedFirings {
-            left_c: &left_c[..n],
-            left_lo: &left_lo[..n],
-            left_hi: &left_hi[..n],
-            right_c: &right_c[..n],
-            right_lo: &right_lo[..n],
-            right_hi: &right_hi[..n],
-        },
-        out,
-    );
+    let firings =
+        SortedFirings::first(n, [left_c, left_lo, left_hi], [right_c, right_lo, right_hi]);
+    reducer.reduce_into(&firings, out);
     super::infer::full_switches_in_place(out, &kept_left[..n], &kept_right[..n]);
     Some(out.y)
 }

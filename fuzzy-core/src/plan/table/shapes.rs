@@ -2,7 +2,6 @@
 //! indexed by term: no per-term dispatch on the shape or on the kind of slopes.
 
 use super::*;
-use crate::plan::grade::SlotGrade;
 use crate::select::trapezoid_unit;
 
 /// One input's terms as trapezoids (a triangle is the trapezoid with `c == b`: the same
@@ -34,24 +33,7 @@ impl AxisShapes {
         };
         let mut exact = [false; MAX_TERMS];
         for (k, grade) in grades.iter().enumerate().take(MAX_TERMS) {
-            let (corners, height, slopes) = match grade.upper {
-                SlotGrade::Triangle {
-                    a,
-                    b,
-                    c,
-                    height,
-                    slopes,
-                } => ([a, b, b, c], height, slopes),
-                SlotGrade::Trapezoid {
-                    a,
-                    b,
-                    c,
-                    d,
-                    height,
-                    slopes,
-                } => ([a, b, c, d], height, slopes),
-                SlotGrade::General => return None,
-            };
+            let (corners, height, slopes) = grade.upper.as_trapezoid()?;
             let [a, b, c, d] = corners;
             shapes.corners[k] = corners;
             (shapes.rise[k], shapes.fall[k]) = match slopes {
