@@ -6,7 +6,8 @@
 //! [N]` with REDUCER one of exact, km, ekm, eiasc, bmm (IT2 only); `tipper` is fuzzylite's
 //! hybrid tipper (a Mamdani and a Takagi-Sugeno output) on points of `[0, 10]^2`, and
 //! `tipper-dense` the same with sparse activation off. With `EVAL_LOOP_SINGLE` set, only
-//! the one-at-a-time loop runs.
+//! the one-at-a-time loop runs; with `EVAL_LOOP_CHAIN` also set, each point waits for the
+//! previous output, which measures the latency of one evaluation.
 
 #[path = "../tests/common_systems.rs"]
 mod common_systems;
@@ -56,8 +57,18 @@ fn main() {
     let mut out = vec![0.0; n_outputs];
     let mut sum = 0.0;
     let start = std::time::Instant::now();
+    // With EVAL_LOOP_CHAIN set, each point waits for the previous output (`0 * y` is 0
+    // for finite y): the time is then the latency of one evaluation, not its throughput.
+    let chain = std::env::var_os("EVAL_LOOP_CHAIN").is_some();
+    let mut previous = 0.0;
     for p in &points {
-        plan.eval(p, &mut scratch, &mut out);
+        let x = if chain {
+            [p[0] + 0.0 * previous, p[1]]
+        } else {
+            *p
+        };
+        plan.eval(&x, &mut scratch, &mut out);
+        previous = out[0];
         sum += out.iter().sum::<f64>();
     }
     let ns = start.elapsed().as_secs_f64() * 1e9 / n as f64;

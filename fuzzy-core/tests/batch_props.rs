@@ -616,28 +616,32 @@ proptest! {
     }
 
     /// Uniform partitions whose neighbours' supports touch (the paper's, where three
-    /// supports meet at every peak), with shoulders or not, power-of-two widths or not: the
-    /// table kernels' two-term windows against the dense path, bit for bit, at random
-    /// points and on every breakpoint.
+    /// supports meet at every peak), with shoulders or not, plateaus or not, heights below
+    /// 1 or not, power-of-two widths or not: the table kernels' two-term windows against
+    /// the dense path, bit for bit, at random points and on every breakpoint.
     #[test]
     fn touching_partitions_equal_dense(
         seed in any::<u64>(),
         terms in (2usize..9, 2usize..9),
         width in prop_oneof![Just(0.5), Just(0.25), 0.05f64..0.7],
         shoulders in any::<bool>(),
+        plateaus in any::<bool>(),
+        heights in any::<bool>(),
         it2 in any::<bool>(),
         reducer in 0usize..TypeReducer::ALL.len(),
     ) {
-        let system = touching_table(seed, terms, width, shoulders, it2, TypeReducer::ALL[reducer]);
+        let partition = Partition { width, shoulders, plateaus, heights };
+        let system = touching_table(seed, terms, partition, it2, TypeReducer::ALL[reducer]);
         let plan = system.compile().expect("valid system");
         prop_assert!(plan.is_rule_table());
         let mut dense = plan.clone();
         dense.set_sparse(false);
         let mut rng = Rng(seed);
-        let on_grid = |k: usize| -1.0 + width * (k as f64 * 0.5);
+        // Quarter steps: every foot, peak and plateau end.
+        let on_grid = |k: usize| -1.0 + width * (k as f64 * 0.25);
         let columns: Vec<Vec<f64>> = [terms.0, terms.1]
             .iter()
-            .map(|&n| (0..64).map(|k| if k < 2 * n + 1 { on_grid(k) } else { rng.range(-1.2, 1.0 + width * n as f64) }).collect())
+            .map(|&n| (0..64).map(|k| if k < 4 * n + 1 { on_grid(k) } else { rng.range(-1.2, 1.0 + width * n as f64) }).collect())
             .collect();
         let n = columns[0].len();
         assert_same(&scalar(&dense, &columns, n), &scalar(&plan, &columns, n), &columns, "table vs dense")?;
@@ -720,14 +724,31 @@ proptest! {
 
 /// A two-input table over uniform partitions of `terms` triangles `width` apart whose
 /// supports touch their neighbours' peaks; the end terms are shoulders when `shoulders`.
+/// The terms of a [`touching_table`] axis: peaks `width` apart, each support reaching
+/// the neighbours' peaks.
+struct Partition {
+    width: f64,
+    /// The first and last terms are shoulders (infinite feet).
+    shoulders: bool,
+    /// Inner terms are trapezoids with a plateau `width` wide.
+    plateaus: bool,
+    /// Some upper functions of a type-1 system get heights below 1.
+    heights: bool,
+}
+
 fn touching_table(
     seed: u64,
     terms: (usize, usize),
-    width: f64,
-    shoulders: bool,
+    partition: Partition,
     it2: bool,
     reducer: TypeReducer,
 ) -> System {
+    let Partition {
+        width,
+        shoulders,
+        plateaus,
+        heights,
+    } = partition;
     let mut rng = Rng(seed);
     let kind = if it2 {
         SystemType::Interval2
@@ -762,10 +783,19 @@ fn touching_table(
                     (peak, peak + width)
                 };
                 Mf::trapezoid(a, b, c, d)
+            } else if plateaus {
+                Mf::trapezoid(left, peak - width / 2.0, peak + width / 2.0, right)
             } else {
                 Mf::triangle(left, peak, right)
             }
             .expect("valid shape");
+            let upper = if heights && !it2 && rng.chance(0.3) {
+                upper
+                    .with_height(rng.range(0.3, 1.0))
+                    .expect("height in [0, 1]")
+            } else {
+                upper
+            };
             // Lower functions as a scaled copy, or as MATLAB's scale without lag (the .fz
             // `lower height h`).
             let set = if it2 && rng.chance(0.5) {

@@ -2,7 +2,7 @@
 //! indexed by term: no per-term dispatch on the shape or on the kind of slopes.
 
 use super::*;
-use crate::select::trapezoid_unit;
+use crate::select::{min_form, trapezoid_unit};
 
 /// One input's terms as trapezoids (a triangle is the trapezoid with `c == b`: the same
 /// arithmetic, see [`trapezoid_unit`]).
@@ -17,6 +17,15 @@ pub(super) struct AxisShapes {
     /// The lower function's height: lower = `min(lower * unit, upper)`, which is the upper
     /// grade itself when the lower height is the upper one.
     lower: [f64; MAX_TERMS],
+}
+
+/// One term as [`AxisShapes::min_form`] gives it.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct MinFormTerm {
+    pub(super) feet: [f64; 2],
+    pub(super) plateau: bool,
+    pub(super) widths: [f64; 2],
+    pub(super) height: f64,
 }
 
 impl AxisShapes {
@@ -64,6 +73,26 @@ impl AxisShapes {
                 let [a, b, _, _] = self.corners[k];
                 lo[k] > hi[k - 2] || (lo[k] == hi[k - 2] && a.is_finite() && a < b)
             })
+    }
+
+    /// Term `k` in the form of [`crate::select::trapezoid_min`], when its corners allow
+    /// it (finite, `a < b <= c < d`): its feet `[a, d]`, its side widths (their exact
+    /// reciprocals when [`AxisShapes::reciprocal`]) and its height.
+    pub(super) fn min_form(&self, k: usize) -> Option<MinFormTerm> {
+        let [a, b, c, d] = *self.corners.get(k)?;
+        min_form(a, b, c, d).then(|| MinFormTerm {
+            feet: [a, d],
+            plateau: b < c,
+            widths: [self.rise[k], self.fall[k]],
+            height: self.height[k],
+        })
+    }
+
+    /// True when the side widths are kept as exact reciprocals (see [`Slopes`]).
+    ///
+    /// [`Slopes`]: crate::select::Slopes
+    pub(super) fn reciprocal(&self) -> bool {
+        self.reciprocal
     }
 
     /// The unit (height 1) grade of term `k` at a non-NaN `x`.
