@@ -513,9 +513,33 @@ impl Plan {
     /// output whose rules did not fire follows its [`NoFire`] policy (`Error` gives NaN).
     /// Use [`Plan::try_eval`] to learn why.
     pub fn eval(&self, inputs: &[f64], scratch: &mut Scratch, outputs: &mut [f64]) {
-        if self.try_eval(inputs, scratch, outputs).is_err() {
+        if inputs.len() != self.inputs.len() || outputs.len() != self.outputs.len() {
+            outputs.fill(f64::NAN);
+            return;
+        }
+        // The type-1 window kernel's whole evaluation is shorter than the other entries'
+        // setup (saved registers, the error passed back in memory): it goes first, in a
+        // function of its own that fills in the NaNs itself.
+        if let (Some(kernel), true) = (&self.window, self.entries_on(scratch)) {
+            return self.eval_window_or_nan(kernel, inputs, scratch, outputs);
+        }
+        self.eval_other_or_nan(inputs, scratch, outputs);
+    }
+
+    /// [`Plan::eval`] with the lengths checked, by [`Plan::eval_other`].
+    #[inline(never)]
+    fn eval_other_or_nan(&self, inputs: &[f64], scratch: &mut Scratch, outputs: &mut [f64]) {
+        if self.eval_other(inputs, scratch, outputs).is_err() {
             outputs.fill(f64::NAN);
         }
+    }
+
+    /// True when the kernels of two-input tables take entries of their own before the
+    /// general entry sets up: with sparse activation on, as the table kernels, and not
+    /// recording.
+    #[inline(always)]
+    fn entries_on(&self, scratch: &Scratch) -> bool {
+        self.sparse_on && !scratch.recording
     }
 
     /// Evaluates one point like [`Plan::eval`], reporting refused inputs and outputs where
@@ -537,16 +561,24 @@ impl Plan {
                 outputs: self.outputs.len(),
             });
         }
-        // The kernels of two-input tables have entries of their own, taken before the
-        // general entry sets up (with sparse activation on, as the table kernels).
-        if self.sparse_on && !scratch.recording {
-            if let Some(kernel) = &self.window {
-                return self.eval_window(kernel, inputs, scratch, outputs);
-            }
-            if let (Some(table), true) = (&self.table, self.pair_entry) {
-                if let Some(result) = self.eval_pair_entry(table, inputs, scratch, outputs) {
-                    return result;
-                }
+        if let (Some(kernel), true) = (&self.window, self.entries_on(scratch)) {
+            return self.eval_window_entry(kernel, inputs, scratch, outputs);
+        }
+        self.eval_other(inputs, scratch, outputs)
+    }
+
+    /// [`Plan::try_eval`] with the lengths checked, by any kernel but the window kernel: the
+    /// pair kernels' entry (see [`Plan::entries_on`]), else the general entry.
+    #[inline(always)]
+    fn eval_other(
+        &self,
+        inputs: &[f64],
+        scratch: &mut Scratch,
+        outputs: &mut [f64],
+    ) -> core::result::Result<(), EvalError> {
+        if let (Some(table), true) = (&self.table, self.pair_entry && self.entries_on(scratch)) {
+            if let Some(result) = self.eval_pair_entry(table, inputs, scratch, outputs) {
+                return result;
             }
         }
         self.eval_general(inputs, scratch, outputs)

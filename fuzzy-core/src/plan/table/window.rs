@@ -265,7 +265,33 @@ impl Table {
 impl Plan {
     /// [`Plan::try_eval`] by a [`WindowKernel`], lengths checked and not recording.
     #[inline(never)]
-    pub(in crate::plan) fn eval_window(
+    pub(in crate::plan) fn eval_window_entry(
+        &self,
+        kernel: &WindowKernel,
+        inputs: &[f64],
+        scratch: &mut Scratch,
+        outputs: &mut [f64],
+    ) -> core::result::Result<(), EvalError> {
+        self.eval_window(kernel, inputs, scratch, outputs)
+    }
+
+    /// [`Plan::eval`] by a [`WindowKernel`], lengths checked and not recording.
+    #[inline(never)]
+    pub(in crate::plan) fn eval_window_or_nan(
+        &self,
+        kernel: &WindowKernel,
+        inputs: &[f64],
+        scratch: &mut Scratch,
+        outputs: &mut [f64],
+    ) {
+        if self.eval_window(kernel, inputs, scratch, outputs).is_err() {
+            outputs.fill(f64::NAN);
+        }
+    }
+
+    /// [`Plan::try_eval`] by a [`WindowKernel`].
+    #[inline(always)]
+    fn eval_window(
         &self,
         kernel: &WindowKernel,
         inputs: &[f64],
