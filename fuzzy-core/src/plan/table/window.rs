@@ -316,10 +316,29 @@ impl Plan {
             MIN_PLATEAU => kernel.sums::<MIN_PLATEAU>(x),
             _ => kernel.sums::<SELECT>(x),
         };
-        let reduced = super::infer::finish_weighted(sum_w, sum_wz, kernel.weighted_sum);
-        scratch.reduced[0] = reduced;
+        // Nothing fired is rare: a branch that predicts well, off the division's path.
+        if !(sum_w > 0.0) {
+            return self.publish_window_y(f64::NAN, scratch, outputs);
+        }
+        let y = if kernel.weighted_sum {
+            sum_wz
+        } else {
+            sum_wz / sum_w
+        };
+        self.publish_window_y(y, scratch, outputs)
+    }
+
+    /// Writes the window kernel's output `y` (as `finish_weighted` and `publish_y`).
+    #[inline(always)]
+    fn publish_window_y(
+        &self,
+        y: f64,
+        scratch: &mut Scratch,
+        outputs: &mut [f64],
+    ) -> core::result::Result<(), EvalError> {
+        scratch.reduced[0] = Reduced::point(y);
         let mut result = Ok(());
-        self.publish_y(0, reduced.y, scratch, outputs, &mut result);
+        self.publish_y(0, y, scratch, outputs, &mut result);
         result
     }
 }
