@@ -204,3 +204,27 @@ fn bench_text_and_errors() {
     assert_eq!(run.code, 2);
     assert_eq!(run.stderr, "error: --n 0: need at least one point\n");
 }
+
+#[test]
+fn bench_chain_mode() {
+    let run = fuzzy(
+        &[
+            "bench",
+            &data("it2_fpd.json"),
+            "--chain",
+            "--n",
+            "200",
+            "--repeat",
+            "1",
+            "--json",
+        ],
+        None,
+    );
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let object: serde_json::Value = serde_json::from_str(&run.stdout).expect("one JSON object");
+    assert_eq!(object["mode"], "chain");
+    assert!(object["ns_per_eval"].as_f64().is_some_and(|ns| ns > 0.0));
+    let run = fuzzy(&["bench", &data("t1_fpd.json"), "--chain", "--batch"], None);
+    assert_eq!(run.code, 2);
+    assert!(run.stderr.contains("cannot be used with"), "{}", run.stderr);
+}

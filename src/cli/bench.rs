@@ -3,7 +3,10 @@
 //! The points are drawn before timing (SplitMix64 from `--seed`, uniform in each input's
 //! range). One untimed pass warms caches, then `--repeat` timed passes over all points;
 //! the median pass gives nanoseconds per evaluation and evaluations per second. `--batch`
-//! times `Plan::eval_batch` on the points as input columns, one call per pass.
+//! times `Plan::eval_batch` on the points as input columns, one call per pass. `--chain`
+//! makes each point wait for the previous point's first output, as a control loop's next
+//! input waits for the plant: the time is then the latency of one evaluation, where the
+//! default measures how many independent evaluations the processor overlaps.
 
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -35,8 +38,11 @@ pub struct Args {
     #[arg(long, value_name = "N")]
     pub resolution: Option<usize>,
     /// Use the batch evaluator (columns of inputs) instead of one point at a time.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "chain")]
     pub batch: bool,
+    /// One point at a time, each waiting for the previous output (latency).
+    #[arg(long)]
+    pub chain: bool,
     /// Print one JSON object instead of a sentence.
     #[arg(long)]
     pub json: bool,
@@ -58,15 +64,18 @@ pub enum Mode {
     Scalar,
     /// `Plan::eval_batch`, all points as columns in one call.
     Batch,
+    /// `Plan::eval`, each point's first input made to depend on the previous output.
+    Chain,
 }
 
 impl Mode {
-    /// `"scalar"` or `"batch"`.
+    /// `"scalar"`, `"batch"` or `"chain"`.
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {
             Mode::Scalar => "scalar",
             Mode::Batch => "batch",
+            Mode::Chain => "chain",
         }
     }
 }
@@ -84,7 +93,7 @@ pub struct Config {
     pub seed: u64,
     /// Changes to the system.
     pub tuning: Tuning,
-    /// Scalar or batch.
+    /// Scalar, batch or chained.
     pub mode: Mode,
     /// JSON output.
     pub json: bool,
@@ -123,10 +132,10 @@ impl Args {
                 reducer: self.reducer,
                 resolution: self.resolution,
             },
-            mode: if self.batch {
-                Mode::Batch
-            } else {
-                Mode::Scalar
+            mode: match (self.batch, self.chain) {
+                (true, _) => Mode::Batch,
+                (false, true) => Mode::Chain,
+                (false, false) => Mode::Scalar,
             },
             json: self.json,
         })
@@ -152,7 +161,10 @@ pub fn run(config: &Config, io: &mut Io<'_>) -> Result<Outcome, CliError> {
     let system = &loaded.system;
     let points = random_points(system, config.n, config.seed);
     let measurement = match config.mode {
-        Mode::Scalar => measure_scalar(&plan, &points, system.inputs().len(), config.repeat),
+        Mode::Scalar => {
+            measure_scalar::<false>(&plan, &points, system.inputs().len(), config.repeat)
+        }
+        Mode::Chain => measure_scalar::<true>(&plan, &points, system.inputs().len(), config.repeat),
         Mode::Batch => measure_batch(&plan, &points, system.inputs().len(), config.repeat)?,
     };
     let reducer = reducer_label(system);
@@ -278,13 +290,27 @@ fn measure_batch(
     Ok(median(ns))
 }
 
-fn measure_scalar(plan: &Plan, points: &[f64], n_inputs: usize, repeat: usize) -> Measurement {
+/// Times [`Plan::eval`] point by point; with `CHAIN`, each point's first input waits for
+/// the previous point's first output (see [`chained`]).
+fn measure_scalar<const CHAIN: bool>(
+    plan: &Plan,
+    points: &[f64],
+    n_inputs: usize,
+    repeat: usize,
+) -> Measurement {
     let mut scratch = Scratch::new(plan);
     let mut y = vec![0.0; plan.n_outputs()];
+    let mut x = vec![0.0; n_inputs];
     let n = points.len() / n_inputs.max(1);
-    let pass = |scratch: &mut Scratch, y: &mut [f64]| {
-        for x in points.chunks_exact(n_inputs.max(1)).take(n) {
-            plan.eval(black_box(x), scratch, y);
+    let mut pass = |scratch: &mut Scratch, y: &mut [f64]| {
+        for point in points.chunks_exact(n_inputs.max(1)).take(n) {
+            x.copy_from_slice(point);
+            if CHAIN {
+                if let (Some(first), Some(&previous)) = (x.first_mut(), y.first()) {
+                    *first = chained(*first, previous);
+                }
+            }
+            plan.eval(black_box(&x), scratch, y);
             black_box(&*y);
         }
     };
@@ -299,9 +325,49 @@ fn measure_scalar(plan: &Plan, points: &[f64], n_inputs: usize, repeat: usize) -
     median(ns)
 }
 
+/// `x` itself, computed from `previous` so that it waits for it: `x + (-0)` is `x` for every
+/// `x` (also -0 and NaN), and `-|previous * 0|` is -0 for finite `previous` (a non-finite one
+/// is replaced, after the wait, so that it cannot turn `x` into NaN). `black_box` keeps the
+/// compiler from proving the sum is `x` and dropping the wait.
+#[inline(always)]
+fn chained(x: f64, previous: f64) -> f64 {
+    let zero = black_box(-(previous * 0.0).abs());
+    x + if zero == 0.0 { zero } else { -0.0 }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn chained_inputs_are_the_inputs_bit_for_bit() {
+        let values = [
+            0.0,
+            -0.0,
+            1.5,
+            -2.25,
+            f64::INFINITY,
+            f64::MIN_POSITIVE,
+            5e-324,
+        ];
+        for x in values.iter().copied().chain([f64::NAN]) {
+            for previous in [
+                0.0,
+                -0.0,
+                -3.0,
+                7.0,
+                f64::NAN,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+            ] {
+                let got = chained(x, previous);
+                assert!(
+                    got.to_bits() == x.to_bits() || (x.is_nan() && got.is_nan()),
+                    "{x} after {previous}: {got}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn unit_is_in_range_and_seeded() {
