@@ -94,6 +94,9 @@ pub struct Plan {
     /// The type-1 window kernel of `table`, when it has one: [`Plan::try_eval`]'s own
     /// entry for it (with sparse activation on, as the table kernels).
     pub(crate) window: Option<alloc::boxed::Box<table::WindowKernel>>,
+    /// The IT2 centre-of-sets window kernel of `table`, when it has one: the same, for
+    /// the IT2 output of a table (see [`Plan::set_reducer`], which rebuilds it).
+    pub(crate) cos_window: Option<alloc::boxed::Box<table::CosWindowKernel>>,
     /// True when [`Plan::try_eval`] tries the pair kernels' entry first (the table has a
     /// pair kernel and the table kernels run).
     pub(crate) pair_entry: bool,
@@ -503,6 +506,8 @@ impl Plan {
                 OutputKind::Tsukamoto { .. } | OutputKind::MamdaniExact(_) => {}
             }
         }
+        // The kernel copied the reducer, and admits only some.
+        self.cos_window = self.cos_window_of();
     }
 
     /// Evaluates one point: `inputs` indexed by input, results written to `outputs` indexed
@@ -542,6 +547,9 @@ impl Plan {
         if self.sparse_on && !scratch.recording {
             if let Some(kernel) = &self.window {
                 return self.eval_window(kernel, inputs, scratch, outputs);
+            }
+            if let Some(kernel) = &self.cos_window {
+                return self.eval_cos_window(kernel, inputs, scratch, outputs);
             }
             if let (Some(table), true) = (&self.table, self.pair_entry) {
                 if let Some(result) = self.eval_pair_entry(table, inputs, scratch, outputs) {

@@ -331,6 +331,7 @@ impl Compiler {
             sparse_on: true,
             table: None,
             window: None,
+            cos_window: None,
             pair_entry: false,
             kind: system.kind(),
             nan_input: system.nan_input,
@@ -372,6 +373,7 @@ impl Compiler {
                 .and_then(|t| t.window_kernel(&plan))
                 .map(alloc::boxed::Box::new);
             plan.pair_entry = plan.table.as_ref().is_some_and(|t| t.has_pair_kernel());
+            plan.cos_window = plan.cos_window_of();
         }
         Ok(plan)
     }

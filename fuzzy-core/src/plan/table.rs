@@ -8,6 +8,7 @@
 //! sums over rules then run in the dense path's order with no sort, and the strengths
 //! equal the dense path's bit for bit (each is the same `and` chain in the same order).
 
+mod cos_window;
 mod pair;
 mod shapes;
 mod window;
@@ -18,6 +19,7 @@ use crate::it2::Lower;
 use crate::norm::TNorm;
 use crate::select::{trapezoid_select, triangle_select};
 use alloc::vec;
+pub(crate) use cos_window::CosWindowKernel;
 use shapes::AxisShapes;
 pub(crate) use window::WindowKernel;
 

@@ -520,7 +520,11 @@ fn pair_cos(
             return Some(y);
         }
     }
-    if let Some(orders) = window.and_then(|w| cos.windows.get(w)) {
+    if let (Some(orders), Some(w_lo), Some(w_hi)) = (
+        window.and_then(|w| cos.windows.get(w)),
+        w_lo.first_chunk(),
+        w_hi.first_chunk(),
+    ) {
         return Some(window_reduce(
             orders,
             reducer,
@@ -591,11 +595,11 @@ fn pair_cos(
 /// overwritten, the count moves only past a fired cell), reduced into `out`, and the switch
 /// points mapped to full ranks. Returns `y`.
 #[inline(always)]
-fn window_reduce(
+pub(super) fn window_reduce(
     orders: &[WindowOrder; 2],
     reducer: TypeReducer,
-    w_lo: &[f64; MAX_CELLS],
-    w_hi: &[f64; MAX_CELLS],
+    w_lo: &[f64; 4],
+    w_hi: &[f64; 4],
     out: &mut Reduced,
 ) -> f64 {
     let mut points = [[[0.0; 4]; 3]; 2];
