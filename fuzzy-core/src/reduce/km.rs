@@ -66,12 +66,24 @@ pub(super) fn km_both(
 /// [`km_both`] on the first `n` of four points per end (`1 <= n <= 4`), the rest padded
 /// with points of grade 0 at `c[n - 1]` (see [`Side::padded`]): with the length a constant,
 /// every loop unrolls. The same results, bit for bit.
+///
+/// The ends run one after the other, not interleaved as in [`km_both`]: with four points,
+/// Step 1's switch point is nearly always the fixed point (on the paper's FPD), so each
+/// end's loop exits on its first, well-predicted test, and the simpler control flow saves
+/// instructions (780 -> 745 per IT2 FPD evaluation) while the processor still overlaps the two
+/// ends. Computing `y` at all four switch points up front, to take the rounds' divisions
+/// off the chain, was measured slower: only one of the four is read, as a rule.
 pub(super) fn km_both_of_four(
     [lc, llo, lhi]: [&[f64; 4]; 3],
     [rc, rlo, rhi]: [&[f64; 4]; 3],
     n: usize,
 ) -> ((f64, u32), (f64, u32)) {
-    km_sides(Side::padded(lc, llo, lhi, n), Side::padded(rc, rlo, rhi, n))
+    let left = Side::<true>::padded(lc, llo, lhi, n);
+    let right = Side::<false>::padded(rc, rlo, rhi, n);
+    (
+        left.finish(left.run(left.start())),
+        right.finish(right.run(right.start())),
+    )
 }
 
 /// [`km_both`] on its two ends.
