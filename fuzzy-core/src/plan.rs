@@ -496,6 +496,18 @@ impl Plan {
         self.table.is_some()
     }
 
+    /// True when [`Plan::eval`] takes one of the window kernels (unless recording, see
+    /// [`Scratch::set_recording`]): the rules are a table of two inputs whose terms are
+    /// triangles and trapezoids at most two of which are non-zero at any point, under the
+    /// product or the minimum, and the only output is a type-1 weighted average, or an IT2
+    /// Sugeno output with constant consequents reduced by a method that ignores unfired
+    /// rules (all but [`TypeReducer::WuMendel`]). For tests and benchmarks: the results are
+    /// those of the other kernels, bit for bit.
+    #[must_use]
+    pub fn has_window_kernel(&self) -> bool {
+        self.sparse_on && (self.window.is_some() || self.cos_window.is_some())
+    }
+
     /// Sets the type reducer of every IT2 output (the CLI's `--reducer`).
     pub fn set_reducer(&mut self, new: TypeReducer) {
         for output in &mut self.outputs {

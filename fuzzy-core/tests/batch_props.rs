@@ -716,6 +716,97 @@ proptest! {
             prop_assert!((out[0] - y).abs() <= 1e-12, "{}: {} vs batch exact {}", reducer.name(), out[0], y);
         }
     }
+
+    /// The window kernels' entry (recording off) against the general path (recording on)
+    /// and the dense path, on IT2 tables of pairwise partitions (touching, gapped, and
+    /// three deep, which it leaves to the general path), trapezoids, shoulders, heights,
+    /// lower heights, crisp and interval consequents, weights (0 included), the product
+    /// and the minimum, under every reducer, every out-of-range and NaN policy and every
+    /// no-fire policy: outputs, errors and the reductions (switch points included), bit
+    /// for bit, point after point on the same scratches.
+    #[test]
+    fn window_kernels_equal_general_path(
+        seed in any::<u64>(),
+        terms in (2usize..9, 2usize..9),
+        minimum in any::<bool>(),
+        nan_error in any::<bool>(),
+        n in 1usize..80,
+    ) {
+        let and = if minimum { TNorm::Minimum } else { TNorm::Product };
+        let no_fire = [NoFire::Nan, NoFire::MidRange, NoFire::Value(0.25), NoFire::Previous, NoFire::Error];
+        let (mut system, corners) = windows_table_with(seed, terms, and, &no_fire);
+        system.nan_input = if nan_error { NanInput::Error } else { NanInput::Propagate };
+        let mut plan = system.compile().expect("valid system");
+        let columns = corner_columns(seed, &corners, n);
+        for reducer in TypeReducer::ALL {
+            plan.set_reducer(reducer);
+            let mut dense = plan.clone();
+            dense.set_sparse(false);
+            let (mut s_fast, mut s_rec, mut s_dense) = (Scratch::new(&plan), Scratch::new(&plan), Scratch::new(&dense));
+            s_rec.set_recording(true);
+            let (mut a, mut b, mut c) = ([0.0], [0.0], [0.0]);
+            for (&x0, &x1) in columns[0].iter().zip(&columns[1]) {
+                let point = [x0, x1];
+                let fast = plan.try_eval(&point, &mut s_fast, &mut a);
+                let rec = plan.try_eval(&point, &mut s_rec, &mut b);
+                let dense_result = dense.try_eval(&point, &mut s_dense, &mut c);
+                let name = reducer.name();
+                prop_assert_eq!(&fast, &rec, "{} at {:?}: result", name, point);
+                prop_assert_eq!(&fast, &dense_result, "{} at {:?}: result vs dense", name, point);
+                prop_assert!(same(a[0], b[0]) && same(a[0], c[0]), "{name} at {point:?}: {} vs recording {} vs dense {}", a[0], b[0], c[0]);
+                // A refused input leaves the reductions as they were, on every path.
+                let (r, q) = (s_fast.reduced(0), s_rec.reduced(0));
+                prop_assert!(
+                    same(r.y, q.y) && same(r.y_l, q.y_l) && same(r.y_r, q.y_r) && r.l == q.l && r.r == q.r,
+                    "{name} at {point:?}: reduced {r:?} vs recording {q:?}"
+                );
+            }
+        }
+    }
+}
+
+/// The window kernels are taken where they apply: the paper's IT2 FPD under every reducer
+/// but Wu-Mendel (whose bounds read unfired rules), its type-1 form, and many of the
+/// generated tables of `window_kernels_equal_general_path` (not the three-deep ones).
+#[test]
+fn window_kernels_are_taken() {
+    for reducer in TypeReducer::ALL {
+        let plan = common_systems::fpd(Some(0.3), reducer)
+            .compile()
+            .expect("valid system");
+        assert_eq!(
+            plan.has_window_kernel(),
+            reducer.ignores_unfired(),
+            "{}",
+            reducer.name()
+        );
+    }
+    let t1 = common_systems::fpd(None, TypeReducer::KarnikMendel)
+        .compile()
+        .expect("valid system");
+    assert!(t1.has_window_kernel());
+    let mut plan = common_systems::fpd(Some(0.3), TypeReducer::KarnikMendel)
+        .compile()
+        .expect("valid system");
+    plan.set_reducer(TypeReducer::WuMendel);
+    assert!(!plan.has_window_kernel());
+    plan.set_reducer(TypeReducer::Eiasc);
+    assert!(plan.has_window_kernel());
+    plan.set_sparse(false);
+    assert!(!plan.has_window_kernel());
+    let mut taken = 0;
+    for seed in 0..200 {
+        let and = if seed % 2 == 0 {
+            TNorm::Product
+        } else {
+            TNorm::Minimum
+        };
+        let (system, _) = windows_table_with(seed, (2 + seed as usize % 7, 5), and, &[NoFire::Nan]);
+        taken += usize::from(system.compile().expect("valid system").has_window_kernel());
+    }
+    // About a fifth: both axes must be pairwise (trapezoids and reaches past the next peak
+    // overlap three deep).
+    assert!(taken >= 30, "{taken} of 200");
 }
 
 /// A two-input table over uniform partitions of `terms` triangles `width` apart whose
@@ -950,6 +1041,18 @@ fn fused_systems_are_mostly_rule_tables() {
 /// term corners: partitions of `terms` terms that touch, leave gaps or reach over three
 /// terms, drawn per axis.
 fn windows_table(seed: u64, terms: (usize, usize)) -> (System, [Vec<f64>; 2]) {
+    let no_fire = [NoFire::Nan, NoFire::MidRange, NoFire::Value(0.25)];
+    windows_table_with(seed, terms, TNorm::Product, &no_fire)
+}
+
+/// [`windows_table`] under the `and` norm, with its output's no-fire policy drawn from
+/// `no_fire`.
+fn windows_table_with(
+    seed: u64,
+    terms: (usize, usize),
+    and: TNorm,
+    no_fire: &[NoFire],
+) -> (System, [Vec<f64>; 2]) {
     let mut rng = Rng(seed);
     let mut system = System::new("windows", SystemType::Interval2);
     let mut corners = [Vec::new(), Vec::new()];
@@ -1024,11 +1127,11 @@ fn windows_table(seed: u64, terms: (usize, usize)) -> (System, [Vec<f64>; 2]) {
         output = output.with_term(format!("c{t}"), OutputSet::Constant(set));
     }
     output.reducer = TypeReducer::Exact;
-    output.no_fire = rng.pick(&[NoFire::Nan, NoFire::MidRange, NoFire::Value(0.25)]);
+    output.no_fire = rng.pick(no_fire);
     output.lock_range = rng.chance(0.3);
     let y = system.add_output(output).expect("valid output");
     let mut block = RuleBlock {
-        and: TNorm::Product,
+        and,
         ..RuleBlock::default()
     };
     let weights = rng.chance(0.3);
