@@ -603,6 +603,22 @@ pub(super) fn window_reduce(
     out: &mut Reduced,
 ) -> f64 {
     let mut points = [[[0.0; 4]; 3]; 2];
+    // Inside a window of two partitions' terms all four cells fire but on the terms'
+    // edges (and at zero weights): then the orders are used as they are, with no counts
+    // or padding.
+    if w_hi.iter().all(|&w| w != 0.0) {
+        for (side, order) in orders.iter().enumerate() {
+            points[side][0] = order.c;
+            for step in 0..4 {
+                let p = usize::from(order.cells[step]) % 4;
+                points[side][1][step] = w_lo[p];
+                points[side][2][step] = w_hi[p];
+            }
+        }
+        reducer.reduce_four_into(&points, 4, out);
+        super::infer::full_switches_in_place(out, &orders[0].rank, &orders[1].rank);
+        return out.y;
+    }
     let mut kept = [[0u32; 4]; 2];
     let mut n = 0;
     for (side, order) in orders.iter().enumerate() {
