@@ -320,18 +320,22 @@ impl TypeReducer {
     /// indexed by end, `(c, lo, hi)` and point; the points past `n` are padding of grade 0
     /// at `c[n - 1]`. Karnik-Mendel then runs on constant-length arrays (see
     /// `km_both_of_four`); the results are those of `reduce_into` on the `n` points.
+    ///
+    /// Inlined, so that each method is one call from the caller: Karnik-Mendel into
+    /// [`km_four_into`], which has it inlined, the others into `reduce_into`, whose frames
+    /// stay as small as before.
+    #[inline(always)]
     pub(crate) fn reduce_four_into(
         &self,
         points: &[[[f64; 4]; 3]; 2],
         n: usize,
         out: &mut Reduced,
     ) {
-        let [[lc, llo, lhi], [rc, rlo, rhi]] = points;
         if let TypeReducer::KarnikMendel = self {
-            let ((y_l, l), (y_r, r)) = km::km_both_of_four([lc, llo, lhi], [rc, rlo, rhi], n);
-            *out = interval(y_l, l, y_r, r);
+            km_four_into(points, n, out);
             return;
         }
+        let [[lc, llo, lhi], [rc, rlo, rhi]] = points;
         self.reduce_into(
             &SortedFirings::first(n, [lc, llo, lhi], [rc, rlo, rhi]),
             out,
@@ -438,6 +442,15 @@ impl TypeReducer {
     pub fn is_exact(&self) -> bool {
         self.gives_interval() && !matches!(self, TypeReducer::WuMendel)
     }
+}
+
+/// Karnik-Mendel's [`TypeReducer::reduce_four_into`], out of line (with
+/// `km_both_of_four` inlined).
+#[inline(never)]
+fn km_four_into(points: &[[[f64; 4]; 3]; 2], n: usize, out: &mut Reduced) {
+    let [[lc, llo, lhi], [rc, rlo, rhi]] = points;
+    let ((y_l, l), (y_r, r)) = km::km_both_of_four([lc, llo, lhi], [rc, rlo, rhi], n);
+    *out = interval(y_l, l, y_r, r);
 }
 
 /// One side's reducer: `(c, lo, hi) -> (y, switch point)`.

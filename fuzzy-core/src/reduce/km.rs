@@ -73,6 +73,7 @@ pub(super) fn km_both(
 /// instructions (780 -> 745 per IT2 FPD evaluation) while the processor still overlaps the two
 /// ends. Computing `y` at all four switch points up front, to take the rounds' divisions
 /// off the chain, was measured slower: only one of the four is read, as a rule.
+#[inline(always)]
 pub(super) fn km_both_of_four(
     [lc, llo, lhi]: [&[f64; 4]; 3],
     [rc, rlo, rhi]: [&[f64; 4]; 3],
