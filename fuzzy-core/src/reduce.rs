@@ -448,6 +448,12 @@ impl TypeReducer {
 /// `km_both_of_four` inlined).
 #[inline(never)]
 fn km_four_into(points: &[[[f64; 4]; 3]; 2], n: usize, out: &mut Reduced) {
+    km_four_inline(points, n, out);
+}
+
+/// [`km_four_into`] inlined, for a caller that keeps the points in registers.
+#[inline(always)]
+pub(crate) fn km_four_inline(points: &[[[f64; 4]; 3]; 2], n: usize, out: &mut Reduced) {
     let [[lc, llo, lhi], [rc, rlo, rhi]] = points;
     let ((y_l, l), (y_r, r)) = km::km_both_of_four([lc, llo, lhi], [rc, rlo, rhi], n);
     *out = interval(y_l, l, y_r, r);

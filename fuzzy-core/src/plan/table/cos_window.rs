@@ -135,8 +135,28 @@ impl Plan {
     }
 
     /// [`Plan::try_eval`] by a [`CosWindowKernel`], lengths checked and not recording.
-    #[inline(never)]
+    ///
+    /// Karnik-Mendel has a copy of its own, with the reduction of a window whose four
+    /// cells fired inlined (its points stay in registers): inlined into the others'
+    /// copy, it costs them the spills of a bigger frame.
+    #[inline(always)]
     pub(in crate::plan) fn eval_cos_window(
+        &self,
+        kernel: &CosWindowKernel,
+        inputs: &[f64],
+        scratch: &mut Scratch,
+        outputs: &mut [f64],
+    ) -> core::result::Result<(), EvalError> {
+        if let TypeReducer::KarnikMendel = kernel.reducer {
+            self.eval_cos_window_as::<true>(kernel, inputs, scratch, outputs)
+        } else {
+            self.eval_cos_window_as::<false>(kernel, inputs, scratch, outputs)
+        }
+    }
+
+    /// [`Plan::eval_cos_window`], for Karnik-Mendel when `KM`.
+    #[inline(never)]
+    fn eval_cos_window_as<const KM: bool>(
         &self,
         kernel: &CosWindowKernel,
         inputs: &[f64],
@@ -180,7 +200,7 @@ impl Plan {
         }
         let out = &mut scratch.reduced[0];
         let y = if any_fired {
-            reduce(kernel, window, &w_lo, &w_hi, out)
+            reduce::<KM>(kernel, window, &w_lo, &w_hi, out)
         } else {
             *out = super::infer::nan_reduced();
             f64::NAN
@@ -193,15 +213,25 @@ impl Plan {
 
 /// The reduction of a window's four cells (numbered as in [`Plan::eval_cos_window`]) into
 /// `out`, some fired; returns `y`. The point reducers sum in rule order, unfired cells
-/// adding exact zeros (the ends are finite), as `pair_cos`; the others sort.
+/// adding exact zeros (the ends are finite), as `pair_cos`; the others sort, as
+/// `window_reduce`, whose first case Karnik-Mendel (`KM`) has inlined.
 #[inline(always)]
-fn reduce(
+fn reduce<const KM: bool>(
     kernel: &CosWindowKernel,
     window: usize,
     w_lo: &[f64; 4],
     w_hi: &[f64; 4],
     out: &mut Reduced,
 ) -> f64 {
+    if KM && w_hi.iter().all(|&w| w != 0.0) {
+        debug_assert_eq!(kernel.reducer, TypeReducer::KarnikMendel);
+        let orders = &kernel.orders[window];
+        let mut points = [[[0.0; 4]; 3]; 2];
+        pair::fired_points(orders, w_lo, w_hi, &mut points);
+        crate::reduce::km_four_inline(&points, 4, out);
+        super::infer::full_switches_in_place(out, &orders[0].rank, &orders[1].rank);
+        return out.y;
+    }
     if kernel.reducer.is_point() {
         let cell = |p: usize| (window + (p / 2) * MAX_TERMS + p % 2) % CELLS;
         let c_lo = [0, 1, 2, 3].map(|p| kernel.left_c[cell(p)]);

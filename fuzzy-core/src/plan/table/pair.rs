@@ -341,7 +341,7 @@ pub(super) struct WindowOrder {
     /// Cells numbered as [`window_cells`] writes them, ascending by rank.
     cells: [u8; 4],
     c: [f64; 4],
-    rank: [u32; 4],
+    pub(super) rank: [u32; 4],
 }
 
 /// For each window of two `pairwise` axes, its four cells (numbered `2 * a + b` for the
@@ -589,6 +589,25 @@ fn pair_cos(
     Some(out.y)
 }
 
+/// The points of a window whose four cells all fired, in each end's order: `[c, w_lo,
+/// w_hi]` by end.
+#[inline(always)]
+pub(super) fn fired_points(
+    orders: &[WindowOrder; 2],
+    w_lo: &[f64; 4],
+    w_hi: &[f64; 4],
+    points: &mut [[[f64; 4]; 3]; 2],
+) {
+    for (side, order) in orders.iter().enumerate() {
+        points[side][0] = order.c;
+        for step in 0..4 {
+            let p = usize::from(order.cells[step]) % 4;
+            points[side][1][step] = w_lo[p];
+            points[side][2][step] = w_hi[p];
+        }
+    }
+}
+
 /// [`pair_cos`]'s sorted reduction of a window's cells (numbered as [`window_cells`]
 /// writes them, unfired ones included), in the orders found at compile time, on the stack:
 /// each end's fired cells are laid out in order (an unfired one is written and then
@@ -607,14 +626,7 @@ pub(super) fn window_reduce(
     // edges (and at zero weights): then the orders are used as they are, with no counts
     // or padding.
     if w_hi.iter().all(|&w| w != 0.0) {
-        for (side, order) in orders.iter().enumerate() {
-            points[side][0] = order.c;
-            for step in 0..4 {
-                let p = usize::from(order.cells[step]) % 4;
-                points[side][1][step] = w_lo[p];
-                points[side][2][step] = w_hi[p];
-            }
-        }
+        fired_points(orders, w_lo, w_hi, &mut points);
         reducer.reduce_four_into(&points, 4, out);
         super::infer::full_switches_in_place(out, &orders[0].rank, &orders[1].rank);
         return out.y;
