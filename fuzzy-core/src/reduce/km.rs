@@ -70,17 +70,20 @@ pub(super) fn km_both(
 /// The ends run one after the other, not interleaved as in [`km_both`]: with four points,
 /// Step 1's switch point is nearly always the fixed point (on the paper's FPD), so each
 /// end's loop exits on its first, well-predicted test, and the simpler control flow saves
-/// instructions (780 -> 745 per IT2 FPD evaluation) while the processor still overlaps the two
-/// ends. Computing `y` at all four switch points up front, to take the rounds' divisions
-/// off the chain, was measured slower: only one of the four is read, as a rule.
+/// instructions (780 -> 745 per IT2 FPD evaluation) while the processor still overlaps
+/// the two ends. And `y` at all four switch points is computed up front
+/// ([`Side::with_every_switch`]): more instructions (576 -> 617), but the rounds no
+/// longer wait on a sum and a division each, which is what an evaluation of the IT2 FPD
+/// waits on (76.3 -> 71.9 ns min, inlined in the window kernel; out of line, called
+/// with its points in memory, it measured slower).
 #[inline(always)]
 pub(super) fn km_both_of_four(
     [lc, llo, lhi]: [&[f64; 4]; 3],
     [rc, rlo, rhi]: [&[f64; 4]; 3],
     n: usize,
 ) -> ((f64, u32), (f64, u32)) {
-    let left = Side::<true>::padded(lc, llo, lhi, n);
-    let right = Side::<false>::padded(rc, rlo, rhi, n);
+    let left = Side::<true>::padded(lc, llo, lhi, n).with_every_switch(lc, llo, lhi);
+    let right = Side::<false>::padded(rc, rlo, rhi, n).with_every_switch(rc, rlo, rhi);
     (
         left.finish(left.run(left.start())),
         right.finish(right.run(right.start())),
@@ -106,6 +109,9 @@ struct Side<'a, const LEFT: bool> {
     hi: &'a [f64],
     /// The points given; any after them are padding (see [`Side::padded`]).
     n: usize,
+    /// `y` at each of four switch points, when computed up front (see
+    /// [`Side::with_every_switch`]).
+    y_at: Option<[f64; 4]>,
 }
 
 /// Where one end's KM iteration stands.
@@ -137,6 +143,7 @@ impl<'a, const LEFT: bool> Side<'a, LEFT> {
             lo,
             hi,
             n: c.len(),
+            y_at: None,
         }
     }
 
@@ -150,12 +157,54 @@ impl<'a, const LEFT: bool> Side<'a, LEFT> {
         debug_assert!((1..=c.len()).contains(&n));
         debug_assert!(c[n..].iter().all(|&x| x == c[n - 1]));
         debug_assert!(lo[n..].iter().chain(&hi[n..]).all(|&w| w == 0.0));
-        Side { c, lo, hi, n }
+        Side {
+            c,
+            lo,
+            hi,
+            n,
+            y_at: None,
+        }
+    }
+
+    /// This side (of four points, padded or not) with `y` at every switch point computed
+    /// up front, next to Step 1's mean: five divisions that wait on nothing but the
+    /// grades, where each round would wait on its own. The rounds then only compare and
+    /// select, on the same `y` for the same switch point: the same bits.
+    #[inline(always)]
+    fn with_every_switch(self, c: &[f64; 4], lo: &[f64; 4], hi: &[f64; 4]) -> Self {
+        let (first, then) = if LEFT { (hi, lo) } else { (lo, hi) };
+        // `weighted_at`'s sums at switch point `k` add `first[i] * c[i]` for `i <= k`
+        // and `then[i] * c[i]` after, one by one from 0.0: the four share their prefixes
+        // over `first`, so each addition is made once, in the same order.
+        let sums = |f: [f64; 4], t: [f64; 4]| {
+            let s0 = 0.0 + f[0];
+            let s1 = s0 + f[1];
+            let s2 = s1 + f[2];
+            let s3 = s2 + f[3];
+            [
+                ((s0 + t[1]) + t[2]) + t[3],
+                (s1 + t[2]) + t[3],
+                s2 + t[3],
+                s3,
+            ]
+        };
+        let num = sums(
+            [0, 1, 2, 3].map(|i| first[i] * c[i]),
+            [0, 1, 2, 3].map(|i| then[i] * c[i]),
+        );
+        let den = sums(*first, *then);
+        Side {
+            y_at: Some([0, 1, 2, 3].map(|k| num[k] / den[k])),
+            ..self
+        }
     }
 
     /// `y` at switch point `k` (see [`left_at`], [`right_at`]).
     #[inline(always)]
     fn at(&self, k: u32) -> f64 {
+        if let Some(y_at) = self.y_at {
+            return y_at[k as usize & 3];
+        }
         if LEFT {
             left_at(self.c, self.lo, self.hi, k)
         } else {
