@@ -721,18 +721,23 @@ proptest! {
     /// and the dense path, on IT2 tables of pairwise partitions (touching, gapped, and
     /// three deep, which it leaves to the general path), trapezoids, shoulders, heights,
     /// lower heights, crisp and interval consequents, weights (0 included), the product
-    /// and the minimum, under every reducer, every out-of-range and NaN policy and every
-    /// no-fire policy: outputs, errors and the reductions (switch points included), bit
-    /// for bit, point after point on the same scratches.
+    /// and the minimum (and two other norms, which the pair kernels' general entry takes),
+    /// under every reducer, every out-of-range and NaN policy and every no-fire policy:
+    /// outputs, errors and the reductions (switch points included), bit for bit, point
+    /// after point on the same scratches.
     #[test]
     fn window_kernels_equal_general_path(
         seed in any::<u64>(),
         terms in (2usize..9, 2usize..9),
-        minimum in any::<bool>(),
+        and in prop_oneof![
+            3 => Just(TNorm::Product),
+            3 => Just(TNorm::Minimum),
+            1 => Just(TNorm::EinsteinProduct),
+            1 => Just(TNorm::HamacherProduct),
+        ],
         nan_error in any::<bool>(),
         n in 1usize..80,
     ) {
-        let and = if minimum { TNorm::Minimum } else { TNorm::Product };
         let no_fire = [NoFire::Nan, NoFire::MidRange, NoFire::Value(0.25), NoFire::Previous, NoFire::Error];
         let (mut system, corners) = windows_table_with(seed, terms, and, &no_fire);
         system.nan_input = if nan_error { NanInput::Error } else { NanInput::Propagate };
