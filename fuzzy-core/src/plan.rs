@@ -94,6 +94,9 @@ pub struct Plan {
     /// The type-1 window kernel of `table`, when it has one: [`Plan::try_eval`]'s own
     /// entry for it (with sparse activation on, as the table kernels).
     pub(crate) window: Option<alloc::boxed::Box<table::WindowKernel>>,
+    /// The IT2 centre-of-sets window kernel of `table`, when it has one: the same, for
+    /// the IT2 output of a table (see [`Plan::set_reducer`], which rebuilds it).
+    pub(crate) cos_window: Option<alloc::boxed::Box<table::CosWindowKernel>>,
     /// True when [`Plan::try_eval`] tries the pair kernels' entry first (the table has a
     /// pair kernel and the table kernels run).
     pub(crate) pair_entry: bool,
@@ -493,6 +496,18 @@ impl Plan {
         self.table.is_some()
     }
 
+    /// True when [`Plan::eval`] takes one of the window kernels (unless recording, see
+    /// [`Scratch::set_recording`]): the rules are a table of two inputs whose terms are
+    /// triangles and trapezoids at most two of which are non-zero at any point, under the
+    /// product or the minimum, and the only output is a type-1 weighted average, or an IT2
+    /// Sugeno output with constant consequents reduced by a method that ignores unfired
+    /// rules (all but [`TypeReducer::WuMendel`]). For tests and benchmarks: the results are
+    /// those of the other kernels, bit for bit.
+    #[must_use]
+    pub fn has_window_kernel(&self) -> bool {
+        self.sparse_on && (self.window.is_some() || self.cos_window.is_some())
+    }
+
     /// Sets the type reducer of every IT2 output (the CLI's `--reducer`).
     pub fn set_reducer(&mut self, new: TypeReducer) {
         for output in &mut self.outputs {
@@ -503,6 +518,8 @@ impl Plan {
                 OutputKind::Tsukamoto { .. } | OutputKind::MamdaniExact(_) => {}
             }
         }
+        // The kernel copied the reducer, and admits only some.
+        self.cos_window = self.cos_window_of();
     }
 
     /// Evaluates one point: `inputs` indexed by input, results written to `outputs` indexed
@@ -567,8 +584,9 @@ impl Plan {
         self.eval_other(inputs, scratch, outputs)
     }
 
-    /// [`Plan::try_eval`] with the lengths checked, by any kernel but the window kernel: the
-    /// pair kernels' entry (see [`Plan::entries_on`]), else the general entry.
+    /// [`Plan::try_eval`] with the lengths checked, by any kernel but the type-1 window
+    /// kernel: the IT2 window kernel's and the pair kernels' entries (see
+    /// [`Plan::entries_on`]), else the general entry.
     #[inline(always)]
     fn eval_other(
         &self,
@@ -576,9 +594,14 @@ impl Plan {
         scratch: &mut Scratch,
         outputs: &mut [f64],
     ) -> core::result::Result<(), EvalError> {
-        if let (Some(table), true) = (&self.table, self.pair_entry && self.entries_on(scratch)) {
-            if let Some(result) = self.eval_pair_entry(table, inputs, scratch, outputs) {
-                return result;
+        if self.entries_on(scratch) {
+            if let Some(kernel) = &self.cos_window {
+                return self.eval_cos_window(kernel, inputs, scratch, outputs);
+            }
+            if let (Some(table), true) = (&self.table, self.pair_entry) {
+                if let Some(result) = self.eval_pair_entry(table, inputs, scratch, outputs) {
+                    return result;
+                }
             }
         }
         self.eval_general(inputs, scratch, outputs)

@@ -341,7 +341,7 @@ pub(super) struct WindowOrder {
     /// Cells numbered as [`window_cells`] writes them, ascending by rank.
     cells: [u8; 4],
     c: [f64; 4],
-    rank: [u32; 4],
+    pub(super) rank: [u32; 4],
 }
 
 /// For each window of two `pairwise` axes, its four cells (numbered `2 * a + b` for the
@@ -520,7 +520,11 @@ fn pair_cos(
             return Some(y);
         }
     }
-    if let Some(orders) = window.and_then(|w| cos.windows.get(w)) {
+    if let (Some(orders), Some(w_lo), Some(w_hi)) = (
+        window.and_then(|w| cos.windows.get(w)),
+        w_lo.first_chunk(),
+        w_hi.first_chunk(),
+    ) {
         return Some(window_reduce(
             orders,
             reducer,
@@ -585,20 +589,48 @@ fn pair_cos(
     Some(out.y)
 }
 
+/// The points of a window whose four cells all fired, in each end's order: `[c, w_lo,
+/// w_hi]` by end.
+#[inline(always)]
+pub(super) fn fired_points(
+    orders: &[WindowOrder; 2],
+    w_lo: &[f64; 4],
+    w_hi: &[f64; 4],
+    points: &mut [[[f64; 4]; 3]; 2],
+) {
+    for (side, order) in orders.iter().enumerate() {
+        points[side][0] = order.c;
+        for step in 0..4 {
+            let p = usize::from(order.cells[step]) % 4;
+            points[side][1][step] = w_lo[p];
+            points[side][2][step] = w_hi[p];
+        }
+    }
+}
+
 /// [`pair_cos`]'s sorted reduction of a window's cells (numbered as [`window_cells`]
 /// writes them, unfired ones included), in the orders found at compile time, on the stack:
 /// each end's fired cells are laid out in order (an unfired one is written and then
 /// overwritten, the count moves only past a fired cell), reduced into `out`, and the switch
 /// points mapped to full ranks. Returns `y`.
 #[inline(always)]
-fn window_reduce(
+pub(super) fn window_reduce(
     orders: &[WindowOrder; 2],
     reducer: TypeReducer,
-    w_lo: &[f64; MAX_CELLS],
-    w_hi: &[f64; MAX_CELLS],
+    w_lo: &[f64; 4],
+    w_hi: &[f64; 4],
     out: &mut Reduced,
 ) -> f64 {
     let mut points = [[[0.0; 4]; 3]; 2];
+    // Inside a window of two partitions' terms all four cells fire but on the terms'
+    // edges (and at zero weights): then the orders are used as they are, with no counts
+    // or padding.
+    if w_hi.iter().all(|&w| w != 0.0) {
+        fired_points(orders, w_lo, w_hi, &mut points);
+        reducer.reduce_four_into(&points, 4, out);
+        super::infer::full_switches_in_place(out, &orders[0].rank, &orders[1].rank);
+        return out.y;
+    }
     let mut kept = [[0u32; 4]; 2];
     let mut n = 0;
     for (side, order) in orders.iter().enumerate() {
