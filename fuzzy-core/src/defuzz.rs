@@ -209,7 +209,7 @@ pub(crate) fn sampled_centroid(xs: &[f64], mu: &[f64]) -> f64 {
 /// `moment / area`, or NaN for an empty set: the centroid's own area says whether the set
 /// is empty (one pass over the samples, not two).
 #[inline]
-fn centroid_of_sums(moment: f64, area: f64) -> f64 {
+pub(crate) fn centroid_of_sums(moment: f64, area: f64) -> f64 {
     if area > 0.0 {
         moment / area
     } else {
@@ -281,7 +281,7 @@ fn centroid_sums_trapezoid(xs: &[f64], mu: &[f64]) -> (f64, f64) {
 
 /// The sum of the partial sums, pairwise.
 #[inline]
-fn pairwise(v: [f64; SUM_LANES]) -> f64 {
+pub(crate) fn pairwise(v: [f64; SUM_LANES]) -> f64 {
     ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]))
 }
 

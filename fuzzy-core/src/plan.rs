@@ -16,6 +16,7 @@ mod compile;
 mod fire;
 mod grade;
 mod infer;
+mod max_centroid;
 mod scratch;
 mod sparse;
 mod table;
@@ -269,6 +270,9 @@ pub(crate) enum OutputKind {
         /// max-min and max-product aggregation then skip the NaN rules and merge the links
         /// of one set (see `Link::same_set`).
         unit_sets: bool,
+        /// The fused aggregation and centroid, for the outputs it admits (see
+        /// [`max_centroid::MaxCentroid::new`]).
+        max_centroid: Option<max_centroid::MaxCentroid>,
     },
     Sugeno {
         weighted_sum: bool,

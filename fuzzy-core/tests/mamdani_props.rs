@@ -43,8 +43,11 @@ fn random_mf(rng: &mut Rng, peak: f64, width: f64) -> Mf {
 }
 
 /// A random type-1 system with one sampled Mamdani output and random norms, defuzzifier,
-/// sample points and resolution; `None` when it does not validate.
-fn random_mamdani(seed: u64) -> Option<System> {
+/// sample points and resolution; `None` when it does not validate. With `fused`, the
+/// family of the fused max-min/max-product centroid kernel (`plan/max_centroid.rs`): max
+/// aggregation, the centroid over endpoints or midpoints, min or product implication, up
+/// to 12 sets (more hedged ones) on grids up to 200 samples, in one or two blocks.
+fn random_mamdani(seed: u64, fused: bool) -> Option<System> {
     let mut rng = Rng(seed);
     let mut system = System::new("mamdani", SystemType::Type1);
     let mut inputs = Vec::new();
@@ -59,7 +62,7 @@ fn random_mamdani(seed: u64) -> Option<System> {
         }
         inputs.push((system.add_input(input).ok()?, n_terms));
     }
-    let n_sets = 2 + rng.below(4);
+    let n_sets = 2 + rng.below(if fused { 11 } else { 4 });
     let mut output = Output::new("y", -1.0, 1.0);
     for t in 0..n_sets {
         // Some sets reach beyond the range, some are narrow: windows at both ends.
@@ -68,26 +71,34 @@ fn random_mamdani(seed: u64) -> Option<System> {
         let mf = random_mf(&mut rng, peak, width);
         output = output.with_set(format!("s{t}"), IntervalMf::from_type1(mf));
     }
-    output.integration = Integration::Sampled {
-        resolution: 2 + rng.below(80),
-        points: rng.pick(&[
-            SamplePoints::Midpoints,
-            SamplePoints::Endpoints,
-            SamplePoints::Trapezoid,
-        ]),
+    output.integration = if fused {
+        Integration::Sampled {
+            // Whole blocks of 8 samples and a few past them.
+            resolution: rng.pick(&[2, 7, 8, 9, 16, 17, 100, 101, 200]) + rng.below(3),
+            points: rng.pick(&[SamplePoints::Midpoints, SamplePoints::Endpoints]),
+        }
+    } else {
+        Integration::Sampled {
+            resolution: 2 + rng.below(80),
+            points: rng.pick(&[
+                SamplePoints::Midpoints,
+                SamplePoints::Endpoints,
+                SamplePoints::Trapezoid,
+            ]),
+        }
     };
-    output.defuzzifier = if rng.chance(0.6) {
+    output.defuzzifier = if fused || rng.chance(0.6) {
         Defuzzifier::Centroid
     } else {
         rng.pick(&INTEGRAL)
     };
-    output.aggregation = Some(if rng.chance(0.6) {
+    output.aggregation = Some(if fused || rng.chance(0.6) {
         SNorm::Maximum
     } else {
         rng.pick(&SNorm::ALL)
     });
     let y = system.add_output(output).ok()?;
-    let implication = if rng.chance(0.7) {
+    let implication = if fused || rng.chance(0.7) {
         rng.pick(&[TNorm::Minimum, TNorm::Product])
     } else {
         rng.pick(&TNorm::ALL)
@@ -97,7 +108,7 @@ fn random_mamdani(seed: u64) -> Option<System> {
         Antecedent::is(input, TermId(rng.below(n)))
     };
     let mut rules = Vec::new();
-    for _ in 0..1 + rng.below(8) {
+    for _ in 0..1 + rng.below(if fused { 12 } else { 8 }) {
         let antecedent = match rng.below(4) {
             0 => leaf(&mut rng).or(leaf(&mut rng)),
             1 => leaf(&mut rng).not().and(leaf(&mut rng)),
@@ -105,7 +116,7 @@ fn random_mamdani(seed: u64) -> Option<System> {
             _ => leaf(&mut rng).and(leaf(&mut rng)),
         };
         let mut consequent = Consequent::new(y, TermId(rng.below(n_sets)));
-        if rng.chance(0.15) {
+        if rng.chance(if fused { 0.25 } else { 0.15 }) {
             consequent.hedges = vec![rng.pick(&Hedge::ALL)];
         }
         let mut rule = Rule::new(antecedent, vec![consequent]);
@@ -114,15 +125,26 @@ fn random_mamdani(seed: u64) -> Option<System> {
         }
         rules.push(rule);
     }
-    system
-        .add_block(RuleBlock {
-            and: rng.pick(&TNorm::ALL),
-            or: rng.pick(&SNorm::ALL),
-            implication,
-            rules,
-            ..RuleBlock::default()
-        })
-        .ok()?;
+    // Two blocks of one implication: their links concluding one set merge.
+    let second = if fused && rules.len() > 1 && rng.chance(0.5) {
+        rules.split_off(rules.len() / 2)
+    } else {
+        Vec::new()
+    };
+    for rules in [rules, second]
+        .into_iter()
+        .filter(|rules| !rules.is_empty())
+    {
+        system
+            .add_block(RuleBlock {
+                and: rng.pick(&TNorm::ALL),
+                or: rng.pick(&SNorm::ALL),
+                implication,
+                rules,
+                ..RuleBlock::default()
+            })
+            .ok()?;
+    }
     Some(system)
 }
 
@@ -247,25 +269,42 @@ proptest! {
 
     #[test]
     fn sampled_mamdani_equals_the_naive_reference(seed in any::<u64>(), n in 1usize..40) {
-        let Some(system) = random_mamdani(seed) else { return Ok(()) };
+        let Some(system) = random_mamdani(seed, false) else { return Ok(()) };
         if system.compile().is_err() {
             return Ok(());
         }
-        let mut rng = Rng(seed ^ 0xabcd);
-        let points: Vec<Vec<f64>> = (0..n)
-            .map(|_| {
-                (0..system.inputs().len())
-                    .map(|_| match rng.below(12) {
-                        0 => f64::NAN,
-                        1 => rng.range(-2.0, 2.0),
-                        2 => rng.pick(&[-1.0, -0.5, 0.0, 0.5, 1.0]),
-                        _ => rng.range(-1.0, 1.0),
-                    })
-                    .collect()
-            })
-            .collect();
-        check(&system, &points, 0)?;
+        check(&system, &random_points(&system, seed, n), 0)?;
     }
+
+    /// The fused max-min/max-product centroid (taken when recording is off) against the
+    /// general path (recording on) and the reference.
+    #[test]
+    fn the_fused_centroid_equals_the_general_path(seed in any::<u64>(), n in 1usize..40) {
+        let Some(system) = random_mamdani(seed, true) else { return Ok(()) };
+        if system.compile().is_err() {
+            return Ok(());
+        }
+        check(&system, &random_points(&system, seed, n), 0)?;
+    }
+}
+
+/// `n` seeded points for `system`: mostly in range, some outside, corners, infinities and
+/// NaN.
+fn random_points(system: &System, seed: u64, n: usize) -> Vec<Vec<f64>> {
+    let mut rng = Rng(seed ^ 0xabcd);
+    (0..n)
+        .map(|_| {
+            (0..system.inputs().len())
+                .map(|_| match rng.below(13) {
+                    0 => f64::NAN,
+                    1 => rng.range(-2.0, 2.0),
+                    2 => rng.pick(&[-1.0, -0.5, 0.0, 0.5, 1.0]),
+                    3 => rng.pick(&[f64::INFINITY, f64::NEG_INFINITY]),
+                    _ => rng.range(-1.0, 1.0),
+                })
+                .collect()
+        })
+        .collect()
 }
 
 #[test]
@@ -291,7 +330,11 @@ fn the_hybrid_tipper_agrees_everywhere() {
 #[test]
 fn generated_systems_mostly_compile() {
     let compiled = (0..400)
-        .filter(|&seed| random_mamdani(seed).is_some_and(|s| s.compile().is_ok()))
+        .filter(|&seed| random_mamdani(seed, false).is_some_and(|s| s.compile().is_ok()))
         .count();
     assert!(compiled > 300, "{compiled} of 400");
+    let compiled = (0..400)
+        .filter(|&seed| random_mamdani(seed, true).is_some_and(|s| s.compile().is_ok()))
+        .count();
+    assert!(compiled > 300, "fused family: {compiled} of 400");
 }

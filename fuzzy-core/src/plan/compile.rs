@@ -191,13 +191,26 @@ impl Compiler {
                                 .chain(&self.set_hi[set])
                                 .all(|g| g.is_finite() && *g >= 0.0)
                         });
+                    let aggregation = output.aggregation.unwrap_or(SNorm::Maximum);
+                    let max_centroid = super::max_centroid::MaxCentroid::new(
+                        system.kind(),
+                        output.defuzzifier,
+                        integration.points(),
+                        aggregation,
+                        unit_sets,
+                        links.start,
+                        &self.links[links.start as usize..links.end as usize],
+                        &self.set_hi,
+                        &self.grids[start as usize..],
+                    );
                     OutputKind::Mamdani {
                         defuzzifier: output.defuzzifier,
                         points: integration.points(),
-                        aggregation: output.aggregation.unwrap_or(SNorm::Maximum),
+                        aggregation,
                         grid: start..self.grids.len() as u32,
                         reducer: output.reducer,
                         unit_sets,
+                        max_centroid,
                     }
                 }
                 OutputMethod::Sugeno => {

@@ -40,7 +40,15 @@ impl Plan {
                 grid,
                 reducer,
                 unit_sets,
+                max_centroid,
             } => {
+                // Recording evaluations take the general path, so that tests comparing the
+                // two cover the fused kernel.
+                if let (Some(kernel), false) = (max_centroid, scratch.recording) {
+                    if let Some(y) = kernel.centroid(&scratch.w_hi) {
+                        return scratch.set_point(output_idx, y);
+                    }
+                }
                 let xs = &self.grids[grid.start as usize..grid.end as usize];
                 let n = xs.len();
                 // A type-1 centroid sums over the samples, in `defuzz::SUM_LANES` running

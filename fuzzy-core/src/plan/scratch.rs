@@ -121,8 +121,9 @@ impl Scratch {
     /// Turns recording on or off (off by default). With it on, every evaluation keeps the
     /// membership grade of every term and the firing strength of every rule for
     /// [`Scratch::membership`] and [`Scratch::firing`]; with it off, the fast kernels of
-    /// rule tables compute them in registers and keep nothing. The outputs are the same
-    /// bit for bit either way.
+    /// rule tables compute them in registers and keep nothing, and type-1 max-min and
+    /// max-product centroids aggregate in registers too. The outputs are the same bit for
+    /// bit either way.
     pub fn set_recording(&mut self, on: bool) {
         self.recording = on;
     }
