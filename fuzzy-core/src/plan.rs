@@ -13,6 +13,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 mod compile;
+mod constant_sugeno;
 mod fire;
 mod grade;
 mod infer;
@@ -287,6 +288,9 @@ pub(crate) enum OutputKind {
         /// The same points resolved to rules and consequents (constant, ungrouped IT2
         /// outputs), for the batch kernels.
         cos: Option<CosPoints>,
+        /// The branch-free weighted average, for the outputs it admits (see
+        /// [`constant_sugeno::ConstantSugeno::new`]).
+        constant: Option<constant_sugeno::ConstantSugeno>,
     },
     Tsukamoto {
         weighted_sum: bool,

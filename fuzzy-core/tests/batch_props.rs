@@ -587,6 +587,33 @@ proptest! {
         }
     }
 
+    /// The fused type-1 output kernels (max-min/max-product centroids, constant weighted
+    /// averages; taken with recording off) against the general path (recording on), on
+    /// dense and sparse plans, bit for bit.
+    #[test]
+    fn output_kernels_equal_recording(seed in any::<u64>(), n in 1usize..40) {
+        let Some(system) = random_system(seed) else { return Ok(()) };
+        let Ok(sparse) = system.compile() else { return Ok(()) };
+        let mut dense = sparse.clone();
+        dense.set_sparse(false);
+        let columns = random_columns(seed, sparse.n_inputs(), n);
+        for plan in [&sparse, &dense] {
+            let (mut s_fast, mut s_rec) = (Scratch::new(plan), Scratch::new(plan));
+            s_rec.set_recording(true);
+            let (mut a, mut b) = (vec![0.0; plan.n_outputs()], vec![0.0; plan.n_outputs()]);
+            for k in 0..n {
+                let point: Vec<f64> = columns.iter().map(|c| c[k]).collect();
+                plan.eval(&point, &mut s_fast, &mut a);
+                plan.eval(&point, &mut s_rec, &mut b);
+                for o in 0..a.len() {
+                    prop_assert!(same(a[o], b[o]), "output {o} at {point:?}: {} vs recording {}", a[o], b[o]);
+                    let (r, q) = (s_fast.reduced(o), s_rec.reduced(o));
+                    prop_assert!(same(r.y, q.y), "reduced {o} at {point:?}: {r:?} vs {q:?}");
+                }
+            }
+        }
+    }
+
     /// Rule tables: the table kernels (recording off) against the recording sparse path and
     /// the dense path, and the batch against the table kernels, bit for bit.
     #[test]

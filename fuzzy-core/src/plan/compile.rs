@@ -290,6 +290,13 @@ impl Compiler {
                         }
                         _ => None,
                     };
+                    let constant = super::constant_sugeno::ConstantSugeno::new(
+                        system.kind(),
+                        output.aggregation,
+                        weighted_sum,
+                        &self.links[links.start as usize..links.end as usize],
+                        &consequents,
+                    );
                     OutputKind::Sugeno {
                         weighted_sum,
                         grouping: output.aggregation,
@@ -297,6 +304,7 @@ impl Compiler {
                         reducer: output.reducer,
                         orders,
                         cos,
+                        constant,
                     }
                 }
                 OutputMethod::Tsukamoto => {

@@ -11,12 +11,40 @@ impl Plan {
     /// Infers one output from the firing strengths into `scratch.reduced[output_idx]`,
     /// returning its `y`: a float comes back in a register, where a returned `Reduced`
     /// goes through memory and its piecewise stores stall the copy that reads them back.
+    ///
+    /// The fused kernels of type-1 outputs (`max_centroid.rs`, `constant_sugeno.rs`) are
+    /// tried here, before the general path's setup. Recording evaluations take the
+    /// general path, so that tests comparing the two cover the kernels.
+    #[inline]
     pub(crate) fn infer(
         &self,
         output_idx: usize,
         output: &OutputPlan,
         scratch: &mut Scratch,
     ) -> f64 {
+        if !scratch.recording {
+            match &output.kind {
+                OutputKind::Mamdani {
+                    max_centroid: Some(kernel),
+                    ..
+                } => {
+                    if let Some(y) = kernel.centroid(&scratch.w_hi) {
+                        return scratch.set_point(output_idx, y);
+                    }
+                }
+                OutputKind::Sugeno {
+                    constant: Some(kernel),
+                    ..
+                } => return scratch.set_point(output_idx, kernel.y(&scratch.w_hi)),
+                _ => {}
+            }
+        }
+        self.infer_general(output_idx, output, scratch)
+    }
+
+    /// [`Plan::infer`] by the general path.
+    #[inline(never)]
+    fn infer_general(&self, output_idx: usize, output: &OutputPlan, scratch: &mut Scratch) -> f64 {
         let links = &self.links[output.links.start as usize..output.links.end as usize];
         match &output.kind {
             OutputKind::MamdaniExact(exact) => {
@@ -40,15 +68,8 @@ impl Plan {
                 grid,
                 reducer,
                 unit_sets,
-                max_centroid,
+                ..
             } => {
-                // Recording evaluations take the general path, so that tests comparing the
-                // two cover the fused kernel.
-                if let (Some(kernel), false) = (max_centroid, scratch.recording) {
-                    if let Some(y) = kernel.centroid(&scratch.w_hi) {
-                        return scratch.set_point(output_idx, y);
-                    }
-                }
                 let xs = &self.grids[grid.start as usize..grid.end as usize];
                 let n = xs.len();
                 // A type-1 centroid sums over the samples, in `defuzz::SUM_LANES` running
