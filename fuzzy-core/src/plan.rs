@@ -159,8 +159,23 @@ pub(crate) struct RulePlan {
     /// The slots the program loads, in program order, in `Plan::rule_slots` (empty unless
     /// `and_only`).
     pub(crate) slots: Range<u32>,
-    /// The two slots of the program `Load a, Load b, Or`: the grade is `S(mu[a], mu[b])`.
-    pub(crate) or_pair: Option<(u32, u32)>,
+    /// The program when it is one of the short forms type-1 plans fire without it.
+    pub(crate) short: ShortForm,
+}
+
+/// A rule's antecedent in one of the short forms type-1 plans fire without the program or
+/// the chain's slot list (see `Plan::rule_grade_type1`): the same operations on the same
+/// grades.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum ShortForm {
+    /// `Load a`: the grade is `mu[a]`.
+    Load(u32),
+    /// `Load a, Load b, And`: `T(mu[a], mu[b])`.
+    And(u32, u32),
+    /// `Load a, Load b, Or`: `S(mu[a], mu[b])`.
+    Or(u32, u32),
+    /// Any other program.
+    Program,
 }
 
 /// The centre-of-sets points of an IT2 Sugeno output with constant consequents and no
@@ -586,10 +601,17 @@ impl Plan {
             match sparse.and_then(|tables| tables.inputs[input_idx].as_ref()) {
                 Some(table) => self.sparse_memberships(input_idx, table, x, scratch),
                 None => {
-                    for slot in plan.slots.clone() {
-                        let grade = self.grade(slot as usize, x);
-                        scratch.mu_lo[slot as usize] = grade.lower;
-                        scratch.mu_hi[slot as usize] = grade.upper;
+                    // The input's kernels and grades as zipped slices: no bounds checks
+                    // per slot.
+                    let slots = plan.slots.start as usize..plan.slots.end as usize;
+                    let kernels = slots.clone().zip(&self.slot_grades[slots.clone()]);
+                    let mu = scratch.mu_lo[slots.clone()]
+                        .iter_mut()
+                        .zip(&mut scratch.mu_hi[slots]);
+                    for ((slot, slot_kernel), (lo, hi)) in kernels.zip(mu) {
+                        let grade = self.grade_by(slot_kernel, slot, x);
+                        *lo = grade.lower;
+                        *hi = grade.upper;
                     }
                 }
             }

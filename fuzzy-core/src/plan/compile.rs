@@ -77,9 +77,11 @@ impl Compiler {
                         _ => None,
                     }));
                 }
-                let or_pair = match *program {
-                    [Op::Load(a), Op::Load(b), Op::Or] => Some((a, b)),
-                    _ => None,
+                let short = match *program {
+                    [Op::Load(a)] => ShortForm::Load(a),
+                    [Op::Load(a), Op::Load(b), Op::And] => ShortForm::And(a, b),
+                    [Op::Load(a), Op::Load(b), Op::Or] => ShortForm::Or(a, b),
+                    _ => ShortForm::Program,
                 };
                 rules.push(RulePlan {
                     ops: start..self.ops.len() as u32,
@@ -88,7 +90,7 @@ impl Compiler {
                     and_only,
                     chain,
                     slots: slots_start..rule_slots.len() as u32,
-                    or_pair,
+                    short,
                 });
             }
             blocks.push(BlockPlan {

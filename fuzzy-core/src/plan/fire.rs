@@ -120,20 +120,22 @@ impl Plan {
         and: impl Fn(f64, f64) -> f64,
         or: impl Fn(f64, f64) -> f64,
     ) -> f64 {
+        // The short forms without the chain's slot list or the program: one term,
+        // `a and b` (the chain's first fold), `a or b`.
+        match rule.short {
+            ShortForm::Load(a) => return mu[a as usize],
+            ShortForm::And(a, b) => return and(mu[a as usize], mu[b as usize]),
+            ShortForm::Or(a, b) => return or(mu[a as usize], mu[b as usize]),
+            ShortForm::Program => {}
+        }
         if rule.chain {
             let slots = &self.rule_slots[rule.slots.start as usize..rule.slots.end as usize];
-            // The short chains without the fold's loop: one term, or `a and b`.
             return match *slots {
-                [slot] => mu[slot as usize],
-                [a, b] => and(mu[a as usize], mu[b as usize]),
                 [first, ref rest @ ..] => rest
                     .iter()
                     .fold(mu[first as usize], |g, &slot| and(g, mu[slot as usize])),
                 [] => unreachable!("a chain loads at least one slot"),
             };
-        }
-        if let Some((a, b)) = rule.or_pair {
-            return or(mu[a as usize], mu[b as usize]);
         }
         let program = &self.ops[rule.ops.start as usize..rule.ops.end as usize];
         let mut top = 0usize;

@@ -161,7 +161,13 @@ impl Plan {
     /// only, as `height * shape`, which is [`crate::Mf::eval`]).
     #[inline(always)]
     pub(crate) fn grade(&self, slot: usize, x: f64) -> Interval {
-        let slot_kernel = &self.slot_grades[slot];
+        self.grade_by(&self.slot_grades[slot], slot, x)
+    }
+
+    /// [`Plan::grade`] with the slot's kernel at hand (loops over an input's slots zip
+    /// them).
+    #[inline(always)]
+    pub(crate) fn grade_by(&self, slot_kernel: &SlotKernel, slot: usize, x: f64) -> Interval {
         // The kernels assume a number (NaN takes `eval_shape`'s NaN rule).
         let unit = match slot_kernel.kernel {
             _ if x.is_nan() => return self.grade_general(slot, x),
