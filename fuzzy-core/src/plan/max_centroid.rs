@@ -202,9 +202,13 @@ impl MaxCentroid {
             .zip(self.cells.chunks_exact(CELLS))
             .zip(self.cell_set.chunks_exact(CELLS))
         {
-            // `infer` fills the window with max's identity 0 before aggregating.
-            let mut agg = [0.0; SUM_LANES];
-            for k in 0..CELLS {
+            // `infer` fills the window with max's identity 0 before aggregating, and
+            // `max(0, m)` selects `m` for every `m >= 0` (a strength and a grade are not
+            // negative, nor is their minimum or product; `0 > -0` is false): the first
+            // cell's grades are the aggregate so far.
+            let w = merged[sets[0] as usize % MAX_SETS];
+            let mut agg: [f64; SUM_LANES] = core::array::from_fn(|l| implied(w, cells[0][l]));
+            for k in 1..CELLS {
                 let w = merged[sets[k] as usize % MAX_SETS];
                 for l in 0..SUM_LANES {
                     let m = implied(w, cells[k][l]);
