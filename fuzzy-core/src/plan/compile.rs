@@ -77,9 +77,11 @@ impl Compiler {
                         _ => None,
                     }));
                 }
-                let or_pair = match *program {
-                    [Op::Load(a), Op::Load(b), Op::Or] => Some((a, b)),
-                    _ => None,
+                let short = match *program {
+                    [Op::Load(a)] => ShortForm::Load(a),
+                    [Op::Load(a), Op::Load(b), Op::And] => ShortForm::And(a, b),
+                    [Op::Load(a), Op::Load(b), Op::Or] => ShortForm::Or(a, b),
+                    _ => ShortForm::Program,
                 };
                 rules.push(RulePlan {
                     ops: start..self.ops.len() as u32,
@@ -88,7 +90,7 @@ impl Compiler {
                     and_only,
                     chain,
                     slots: slots_start..rule_slots.len() as u32,
-                    or_pair,
+                    short,
                 });
             }
             blocks.push(BlockPlan {
@@ -191,13 +193,26 @@ impl Compiler {
                                 .chain(&self.set_hi[set])
                                 .all(|g| g.is_finite() && *g >= 0.0)
                         });
+                    let aggregation = output.aggregation.unwrap_or(SNorm::Maximum);
+                    let max_centroid = super::max_centroid::MaxCentroid::new(
+                        system.kind(),
+                        output.defuzzifier,
+                        integration.points(),
+                        aggregation,
+                        unit_sets,
+                        links.start,
+                        &self.links[links.start as usize..links.end as usize],
+                        &self.set_hi,
+                        &self.grids[start as usize..],
+                    );
                     OutputKind::Mamdani {
                         defuzzifier: output.defuzzifier,
                         points: integration.points(),
-                        aggregation: output.aggregation.unwrap_or(SNorm::Maximum),
+                        aggregation,
                         grid: start..self.grids.len() as u32,
                         reducer: output.reducer,
                         unit_sets,
+                        max_centroid,
                     }
                 }
                 OutputMethod::Sugeno => {
@@ -277,6 +292,13 @@ impl Compiler {
                         }
                         _ => None,
                     };
+                    let constant = super::constant_sugeno::ConstantSugeno::new(
+                        system.kind(),
+                        output.aggregation,
+                        weighted_sum,
+                        &self.links[links.start as usize..links.end as usize],
+                        &consequents,
+                    );
                     OutputKind::Sugeno {
                         weighted_sum,
                         grouping: output.aggregation,
@@ -284,6 +306,7 @@ impl Compiler {
                         reducer: output.reducer,
                         orders,
                         cos,
+                        constant,
                     }
                 }
                 OutputMethod::Tsukamoto => {
