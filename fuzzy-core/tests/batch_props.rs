@@ -704,6 +704,42 @@ proptest! {
         assert_same(&expected, &batch(&plan, &columns, n, &mut scratch), &columns, "windows, again")?;
     }
 
+    /// The fused type-1 weighted average and IT2 point reducers (BMM, Nie-Tan) over 2 x 2
+    /// windows (batch/window_sums.rs) against scalar evaluation: the tables of
+    /// `fused_exact_windows_equal_scalar` (touching, gapped and three-deep partitions,
+    /// shoulders, plateaus, heights, IT2 lower heights, weights with 0, NaN and out of range
+    /// under each policy) over several chunks, then the same scratch on another table and
+    /// on the first again.
+    #[test]
+    fn fused_point_windows_equal_scalar(
+        seed in any::<u64>(),
+        terms in (2usize..9, 2usize..9),
+        n in 1usize..200,
+        it2 in any::<bool>(),
+        nie_tan in any::<bool>(),
+    ) {
+        let kind = if it2 { SystemType::Interval2 } else { SystemType::Type1 };
+        let reducer = if nie_tan { TypeReducer::NieTan } else { TypeReducer::Bmm { m: 0.3, n: 0.7 } };
+        let compile = |system: System| {
+            let mut plan = system.compile().expect("valid system");
+            if it2 {
+                plan.set_reducer(reducer);
+            }
+            plan
+        };
+        let (system, corners) = windows_table_of(seed, terms, kind);
+        let plan = compile(system);
+        prop_assert!(plan.is_rule_table());
+        let columns = corner_columns(seed, &corners, n);
+        let expected = scalar(&plan, &columns, n);
+        let mut scratch = BatchScratch::new(&plan);
+        assert_same(&expected, &batch(&plan, &columns, n, &mut scratch), &columns, "windows")?;
+        let (other, _) = windows_table_of(seed.wrapping_add(1), terms, kind);
+        let other = compile(other);
+        assert_same(&scalar(&other, &columns, n), &batch(&other, &columns, n, &mut scratch), &columns, "windows, reused")?;
+        assert_same(&expected, &batch(&plan, &columns, n, &mut scratch), &columns, "windows, again")?;
+    }
+
     /// The batched exact reducer against every exact scalar reducer on the IT2 FPD.
     #[test]
     fn batch_exact_agrees_with_every_exact_reducer(e in -1.2f64..1.2, de in -1.2f64..1.2, alpha in 0.05f64..0.95) {
@@ -980,8 +1016,15 @@ fn fused_systems_are_mostly_rule_tables() {
 /// term corners: partitions of `terms` terms that touch, leave gaps or reach over three
 /// terms, drawn per axis.
 fn windows_table(seed: u64, terms: (usize, usize)) -> (System, [Vec<f64>; 2]) {
+    windows_table_of(seed, terms, SystemType::Interval2)
+}
+
+/// [`windows_table`] of either type: a type-1 one has type-1 terms and crisp conclusions
+/// under a weighted average or sum (drawn), an IT2 one is [`windows_table`]'s.
+fn windows_table_of(seed: u64, terms: (usize, usize), kind: SystemType) -> (System, [Vec<f64>; 2]) {
+    let it2 = kind == SystemType::Interval2;
     let mut rng = Rng(seed);
-    let mut system = System::new("windows", SystemType::Interval2);
+    let mut system = System::new("windows", kind);
     let mut corners = [Vec::new(), Vec::new()];
     let mut ids = Vec::new();
     for (axis, &n_terms) in [terms.0, terms.1].iter().enumerate() {
@@ -1024,7 +1067,7 @@ fn windows_table(seed: u64, terms: (usize, usize)) -> (System, [Vec<f64>; 2]) {
                 upper
             };
             let height = upper.height();
-            let set = if rng.chance(0.3) {
+            let set = if !it2 || rng.chance(0.3) {
                 IntervalMf::from_type1(upper)
             } else {
                 let lower = upper
@@ -1037,7 +1080,7 @@ fn windows_table(seed: u64, terms: (usize, usize)) -> (System, [Vec<f64>; 2]) {
         }
         ids.push(system.add_input(input).expect("valid input"));
     }
-    let interval = rng.chance(0.5);
+    let interval = it2 && rng.chance(0.5);
     let n_out = 2 + rng.below(5);
     let mut output = Output::sugeno("y", -1.0, 1.0);
     for t in 0..n_out {
@@ -1054,6 +1097,9 @@ fn windows_table(seed: u64, terms: (usize, usize)) -> (System, [Vec<f64>; 2]) {
         output = output.with_term(format!("c{t}"), OutputSet::Constant(set));
     }
     output.reducer = TypeReducer::Exact;
+    if !it2 && rng.chance(0.3) {
+        output.defuzzifier = Defuzzifier::WeightedSum;
+    }
     output.no_fire = rng.pick(&[NoFire::Nan, NoFire::MidRange, NoFire::Value(0.25)]);
     output.lock_range = rng.chance(0.3);
     let y = system.add_output(output).expect("valid output");
