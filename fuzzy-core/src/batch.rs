@@ -55,10 +55,8 @@ use alloc::boxed::Box;
 use alloc::vec;
 use alloc::vec::Vec;
 use window::Windows;
-use window_sums::WindowWork;
 
 mod window;
-mod window_sums;
 
 /// Samples per chunk: the width of the lane arrays (eight AVX2 or four AVX-512 registers
 /// of `f64`). Measured on the paper's FPD (benches/peers): 4 and 8 lanes leave the
@@ -1478,9 +1476,6 @@ struct FusedTable {
     value: [f64; FUSED_TERMS * FUSED_TERMS],
     /// Every weight is 1 (1 * x = x exactly: the products are skipped).
     unit_weights: bool,
-    /// The weighted average and point reducers sum over 2 x 2 windows where they can
-    /// (`batch/window_sums.rs`): both axes have at least 2 terms and one more than 2.
-    window_sums: bool,
     /// For [`FusedOutput::Sorted`], indexed as `weight`: each cell's rank in the ascending
     /// order of left and of right consequent ends, and those ends.
     rank: [[u32; 2]; FUSED_TERMS * FUSED_TERMS],
@@ -1730,7 +1725,6 @@ impl Plan {
             weight: [1.0; FUSED_TERMS * FUSED_TERMS],
             value: [0.0; FUSED_TERMS * FUSED_TERMS],
             unit_weights: true,
-            window_sums: n_terms[0] >= 2 && n_terms[1] >= 2 && n_terms[0] * n_terms[1] > 4,
             rank: [[0; 2]; FUSED_TERMS * FUSED_TERMS],
             ends: [[0.0; 2]; FUSED_TERMS * FUSED_TERMS],
             output: output_kind,
@@ -1810,7 +1804,6 @@ impl Plan {
         // Written before read: each chunk grades the terms its cells load.
         let mut mu_lo = [[ZERO; FUSED_TERMS]; 2];
         let mut mu_hi = [[ZERO; FUSED_TERMS]; 2];
-        let mut window = WindowWork::new();
         let mut start = 0;
         while start < n {
             let len = LANES.min(n - start);
@@ -1821,7 +1814,6 @@ impl Plan {
                 len,
                 [&mut mu_lo, &mut mu_hi],
                 &mut sorted,
-                &mut window,
             );
             output[start..start + len].copy_from_slice(&y[..len]);
             start += len;
@@ -1831,7 +1823,6 @@ impl Plan {
     /// Points `start..start + len` (`len <= LANES`) of a [`FusedTable`]; the lanes past
     /// `len` repeat the last point.
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
     fn fused_chunk(
         &self,
         fused: &FusedTable,
@@ -1840,7 +1831,6 @@ impl Plan {
         len: usize,
         [mu_lo, mu_hi]: [&mut [[Lane; FUSED_TERMS]; 2]; 2],
         sorted: &mut SortedWork,
-        window: &mut WindowWork,
     ) -> Lane {
         debug_assert!((1..=LANES).contains(&len));
         let it2 = !matches!(fused.output, FusedOutput::Weighted { .. });
@@ -1906,23 +1896,26 @@ impl Plan {
         }
         // 3 and 4. Cells in rule order. Grades are finite and non-negative, so an unfired
         // cell adds +0.0 to every sum (which starts at +0.0): the scalar code's skip.
-        // Over 2 x 2 windows where the chunk allows (`batch/window_sums.rs`), else densely
-        // group by group below.
-        let windowed = fused.window_sums
-            && match fused.output {
-                FusedOutput::Weighted { .. } => window_sums::weighted(fused, mu_hi, window),
-                FusedOutput::Point { .. } => window_sums::point(fused, mu_lo, mu_hi, window),
-                FusedOutput::Sorted { .. } => false,
-            };
+        let [n_outer, n_inner] = fused.n_terms;
         let mut y = ZERO;
         for at in (0..LANES).step_by(FUSED_LANES) {
             let out = match fused.output {
                 FusedOutput::Weighted { weighted_sum } => {
-                    let [sum_w, sum_wz] = if windowed {
-                        core::array::from_fn(|s| Group::load(&window.sums[s], at))
-                    } else {
-                        fused.dense_weighted(mu_hi, at)
-                    };
+                    let (mut sum_w, mut sum_wz) = (Group::ZERO, Group::ZERO);
+                    for i in 0..n_outer {
+                        let a = Group::load(&mu_hi[0][i], at);
+                        for j in 0..n_inner {
+                            let k = i * n_inner + j;
+                            let w = a.mul(Group::load(&mu_hi[1][j], at));
+                            let w = if fused.unit_weights {
+                                w
+                            } else {
+                                Group::splat(fused.weight[k]).mul(w)
+                            };
+                            sum_w = sum_w.add(w);
+                            sum_wz = sum_wz.add(w.mul(Group::splat(fused.value[k])));
+                        }
+                    }
                     // Nothing fired where `sum_w` is 0, and then `sum_wz` is 0 too: the
                     // average is 0 / 0 = NaN without a select (a select after the
                     // division let the compiler move the division into a branch per lane).
@@ -1933,12 +1926,30 @@ impl Plan {
                     }
                 }
                 FusedOutput::Point { bmm } => {
-                    let [lo_c, lo_sum, hi_c, hi_sum] = if windowed {
-                        // Not `sums.map`: that copied the sums at every group.
-                        core::array::from_fn(|s| Group::load(&window.sums[s], at))
-                    } else {
-                        fused.dense_point(mu_lo, mu_hi, at)
-                    };
+                    let [mut lo_c, mut lo_sum, mut hi_c, mut hi_sum] = [Group::ZERO; 4];
+                    for i in 0..n_outer {
+                        let a_lo = Group::load(&mu_lo[0][i], at);
+                        let a_hi = Group::load(&mu_hi[0][i], at);
+                        for j in 0..n_inner {
+                            let k = i * n_inner + j;
+                            // Lower grades are at most the upper ones (`grades` takes the
+                            // minimum) and products of non-negative numbers round
+                            // monotonically, so `ordered_lower` keeps `lo`.
+                            let lo = a_lo.mul(Group::load(&mu_lo[1][j], at));
+                            let hi = a_hi.mul(Group::load(&mu_hi[1][j], at));
+                            let (w_lo, w_hi) = if fused.unit_weights {
+                                (lo, hi)
+                            } else {
+                                let weight = Group::splat(fused.weight[k]);
+                                (weight.mul(lo), weight.mul(hi))
+                            };
+                            let m = Group::splat(fused.value[k]);
+                            lo_c = lo_c.add(w_lo.mul(m));
+                            lo_sum = lo_sum.add(w_lo);
+                            hi_c = hi_c.add(w_hi.mul(m));
+                            hi_sum = hi_sum.add(w_hi);
+                        }
+                    }
                     // `bmm_of` and `nie_tan_of` in reduce/point.rs. The sums are finite
                     // and `lo <= hi`, so nothing fired exactly where `hi_sum` is 0, and then
                     // every sum is 0 and the quotients are 0 / 0 = NaN: no select after
@@ -2007,66 +2018,6 @@ impl Plan {
 }
 
 impl FusedTable {
-    /// `(sum w, sum w z)` of the type-1 weighted average over the group of a chunk at
-    /// `at`, every cell in rule order (an unfired cell adds exact zeros).
-    #[inline(always)]
-    fn dense_weighted(&self, mu_hi: &[[Lane; FUSED_TERMS]; 2], at: usize) -> [Group; 2] {
-        let [n_outer, n_inner] = self.n_terms;
-        let (mut sum_w, mut sum_wz) = (Group::ZERO, Group::ZERO);
-        for i in 0..n_outer {
-            let a = Group::load(&mu_hi[0][i], at);
-            for j in 0..n_inner {
-                let k = i * n_inner + j;
-                let w = a.mul(Group::load(&mu_hi[1][j], at));
-                let w = if self.unit_weights {
-                    w
-                } else {
-                    Group::splat(self.weight[k]).mul(w)
-                };
-                sum_w = sum_w.add(w);
-                sum_wz = sum_wz.add(w.mul(Group::splat(self.value[k])));
-            }
-        }
-        [sum_w, sum_wz]
-    }
-
-    /// `(sum lo m, sum lo, sum hi m, sum hi)` of an IT2 point reducer over the group of a
-    /// chunk at `at`, every cell in rule order.
-    #[inline(always)]
-    fn dense_point(
-        &self,
-        mu_lo: &[[Lane; FUSED_TERMS]; 2],
-        mu_hi: &[[Lane; FUSED_TERMS]; 2],
-        at: usize,
-    ) -> [Group; 4] {
-        let [n_outer, n_inner] = self.n_terms;
-        let [mut lo_c, mut lo_sum, mut hi_c, mut hi_sum] = [Group::ZERO; 4];
-        for i in 0..n_outer {
-            let a_lo = Group::load(&mu_lo[0][i], at);
-            let a_hi = Group::load(&mu_hi[0][i], at);
-            for j in 0..n_inner {
-                let k = i * n_inner + j;
-                // Lower grades are at most the upper ones (`grades` takes the minimum)
-                // and products of non-negative numbers round monotonically, so
-                // `ordered_lower` keeps `lo`.
-                let lo = a_lo.mul(Group::load(&mu_lo[1][j], at));
-                let hi = a_hi.mul(Group::load(&mu_hi[1][j], at));
-                let (w_lo, w_hi) = if self.unit_weights {
-                    (lo, hi)
-                } else {
-                    let weight = Group::splat(self.weight[k]);
-                    (weight.mul(lo), weight.mul(hi))
-                };
-                let m = Group::splat(self.value[k]);
-                lo_c = lo_c.add(w_lo.mul(m));
-                lo_sum = lo_sum.add(w_lo);
-                hi_c = hi_c.add(w_hi.mul(m));
-                hi_sum = hi_sum.add(w_hi);
-            }
-        }
-        [lo_c, lo_sum, hi_c, hi_sum]
-    }
-
     /// Most cells [`FusedTable::sorted_lanes`] keeps per point, as `pair_cos` (whose plans
     /// with more take another path; such tables get no [`FusedOutput::Sorted`]).
     const MAX_CELLS: usize = 16;
