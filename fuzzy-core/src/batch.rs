@@ -54,10 +54,8 @@ use crate::system::{NoFire, OutOfRange, SystemType};
 use alloc::boxed::Box;
 use alloc::vec;
 use alloc::vec::Vec;
-use row_window::RowWork;
 use window::Windows;
 
-mod row_window;
 mod window;
 
 /// Samples per chunk: the width of the lane arrays (eight AVX2 or four AVX-512 registers
@@ -1806,7 +1804,6 @@ impl Plan {
         // Written before read: each chunk grades the terms its cells load.
         let mut mu_lo = [[ZERO; FUSED_TERMS]; 2];
         let mut mu_hi = [[ZERO; FUSED_TERMS]; 2];
-        let mut rows = RowWork::new();
         let mut start = 0;
         while start < n {
             let len = LANES.min(n - start);
@@ -1817,7 +1814,6 @@ impl Plan {
                 len,
                 [&mut mu_lo, &mut mu_hi],
                 &mut sorted,
-                &mut rows,
             );
             output[start..start + len].copy_from_slice(&y[..len]);
             start += len;
@@ -1827,7 +1823,6 @@ impl Plan {
     /// Points `start..start + len` (`len <= LANES`) of a [`FusedTable`]; the lanes past
     /// `len` repeat the last point.
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
     fn fused_chunk(
         &self,
         fused: &FusedTable,
@@ -1836,7 +1831,6 @@ impl Plan {
         len: usize,
         [mu_lo, mu_hi]: [&mut [[Lane; FUSED_TERMS]; 2]; 2],
         sorted: &mut SortedWork,
-        rows: &mut RowWork,
     ) -> Lane {
         debug_assert!((1..=LANES).contains(&len));
         let it2 = !matches!(fused.output, FusedOutput::Weighted { .. });
@@ -1903,9 +1897,6 @@ impl Plan {
         // 3 and 4. Cells in rule order. Grades are finite and non-negative, so an unfired
         // cell adds +0.0 to every sum (which starts at +0.0): the scalar code's skip.
         let [n_outer, n_inner] = fused.n_terms;
-        let rowed = matches!(fused.output, FusedOutput::Point { .. })
-            && n_outer > 2
-            && row_window::rows(fused, &mu_lo[0], &mu_hi[0], rows);
         let mut y = ZERO;
         for at in (0..LANES).step_by(FUSED_LANES) {
             let out = match fused.output {
@@ -1935,12 +1926,30 @@ impl Plan {
                     }
                 }
                 FusedOutput::Point { bmm } => {
-                    // Each lane's two rows (`batch/row_window.rs`), else every row.
-                    let [lo_c, lo_sum, hi_c, hi_sum] = if rowed {
-                        row_window::point_sums(fused, rows, &mu_lo[1], &mu_hi[1], at)
-                    } else {
-                        fused.dense_point(mu_lo, mu_hi, at)
-                    };
+                    let [mut lo_c, mut lo_sum, mut hi_c, mut hi_sum] = [Group::ZERO; 4];
+                    for i in 0..n_outer {
+                        let a_lo = Group::load(&mu_lo[0][i], at);
+                        let a_hi = Group::load(&mu_hi[0][i], at);
+                        for j in 0..n_inner {
+                            let k = i * n_inner + j;
+                            // Lower grades are at most the upper ones (`grades` takes the
+                            // minimum) and products of non-negative numbers round
+                            // monotonically, so `ordered_lower` keeps `lo`.
+                            let lo = a_lo.mul(Group::load(&mu_lo[1][j], at));
+                            let hi = a_hi.mul(Group::load(&mu_hi[1][j], at));
+                            let (w_lo, w_hi) = if fused.unit_weights {
+                                (lo, hi)
+                            } else {
+                                let weight = Group::splat(fused.weight[k]);
+                                (weight.mul(lo), weight.mul(hi))
+                            };
+                            let m = Group::splat(fused.value[k]);
+                            lo_c = lo_c.add(w_lo.mul(m));
+                            lo_sum = lo_sum.add(w_lo);
+                            hi_c = hi_c.add(w_hi.mul(m));
+                            hi_sum = hi_sum.add(w_hi);
+                        }
+                    }
                     // `bmm_of` and `nie_tan_of` in reduce/point.rs. The sums are finite
                     // and `lo <= hi`, so nothing fired exactly where `hi_sum` is 0, and then
                     // every sum is 0 and the quotients are 0 / 0 = NaN: no select after
@@ -2009,43 +2018,6 @@ impl Plan {
 }
 
 impl FusedTable {
-    /// `(sum lo m, sum lo, sum hi m, sum hi)` of an IT2 point reducer over the group of a
-    /// chunk at `at`, every cell in rule order (an unfired cell adds exact zeros).
-    #[inline(always)]
-    fn dense_point(
-        &self,
-        mu_lo: &[[Lane; FUSED_TERMS]; 2],
-        mu_hi: &[[Lane; FUSED_TERMS]; 2],
-        at: usize,
-    ) -> [Group; 4] {
-        let [n_outer, n_inner] = self.n_terms;
-        let [mut lo_c, mut lo_sum, mut hi_c, mut hi_sum] = [Group::ZERO; 4];
-        for i in 0..n_outer {
-            let a_lo = Group::load(&mu_lo[0][i], at);
-            let a_hi = Group::load(&mu_hi[0][i], at);
-            for j in 0..n_inner {
-                let k = i * n_inner + j;
-                // Lower grades are at most the upper ones (`grades` takes the minimum)
-                // and products of non-negative numbers round monotonically, so
-                // `ordered_lower` keeps `lo`.
-                let lo = a_lo.mul(Group::load(&mu_lo[1][j], at));
-                let hi = a_hi.mul(Group::load(&mu_hi[1][j], at));
-                let (w_lo, w_hi) = if self.unit_weights {
-                    (lo, hi)
-                } else {
-                    let weight = Group::splat(self.weight[k]);
-                    (weight.mul(lo), weight.mul(hi))
-                };
-                let m = Group::splat(self.value[k]);
-                lo_c = lo_c.add(w_lo.mul(m));
-                lo_sum = lo_sum.add(w_lo);
-                hi_c = hi_c.add(w_hi.mul(m));
-                hi_sum = hi_sum.add(w_hi);
-            }
-        }
-        [lo_c, lo_sum, hi_c, hi_sum]
-    }
-
     /// Most cells [`FusedTable::sorted_lanes`] keeps per point, as `pair_cos` (whose plans
     /// with more take another path; such tables get no [`FusedOutput::Sorted`]).
     const MAX_CELLS: usize = 16;
