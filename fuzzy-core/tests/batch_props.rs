@@ -731,6 +731,44 @@ proptest! {
         assert_same(&expected, &batch(&plan, &columns, n, &mut scratch), &columns, "windows, again")?;
     }
 
+    /// The fused type-1 weighted average and IT2 point reducers (BMM, Nie-Tan) against
+    /// scalar evaluation on the partitions of the exact reducer's windows (a window kernel
+    /// for these outputs, batch/window_sums.rs in 7b13b83, was measured slower than the
+    /// dense sums and removed; this test checked it, mutations included): the tables of
+    /// `fused_exact_windows_equal_scalar` (touching, gapped and three-deep partitions,
+    /// shoulders, plateaus, heights, IT2 lower heights, weights with 0, NaN and out of range
+    /// under each policy) over several chunks, then the same scratch on another table and
+    /// on the first again.
+    #[test]
+    fn fused_point_windows_equal_scalar(
+        seed in any::<u64>(),
+        terms in (2usize..9, 2usize..9),
+        n in 1usize..200,
+        it2 in any::<bool>(),
+        nie_tan in any::<bool>(),
+    ) {
+        let kind = if it2 { SystemType::Interval2 } else { SystemType::Type1 };
+        let reducer = if nie_tan { TypeReducer::NieTan } else { TypeReducer::Bmm { m: 0.3, n: 0.7 } };
+        let compile = |system: System| {
+            let mut plan = system.compile().expect("valid system");
+            if it2 {
+                plan.set_reducer(reducer);
+            }
+            plan
+        };
+        let (system, corners) = windows_table_of(seed, terms, kind);
+        let plan = compile(system);
+        prop_assert!(plan.is_rule_table());
+        let columns = corner_columns(seed, &corners, n);
+        let expected = scalar(&plan, &columns, n);
+        let mut scratch = BatchScratch::new(&plan);
+        assert_same(&expected, &batch(&plan, &columns, n, &mut scratch), &columns, "windows")?;
+        let (other, _) = windows_table_of(seed.wrapping_add(1), terms, kind);
+        let other = compile(other);
+        assert_same(&scalar(&other, &columns, n), &batch(&other, &columns, n, &mut scratch), &columns, "windows, reused")?;
+        assert_same(&expected, &batch(&plan, &columns, n, &mut scratch), &columns, "windows, again")?;
+    }
+
     /// The batched exact reducer against every exact scalar reducer on the IT2 FPD.
     #[test]
     fn batch_exact_agrees_with_every_exact_reducer(e in -1.2f64..1.2, de in -1.2f64..1.2, alpha in 0.05f64..0.95) {
@@ -770,7 +808,7 @@ proptest! {
         n in 1usize..80,
     ) {
         let no_fire = [NoFire::Nan, NoFire::MidRange, NoFire::Value(0.25), NoFire::Previous, NoFire::Error];
-        let (mut system, corners) = windows_table_with(seed, terms, and, &no_fire);
+        let (mut system, corners) = windows_table_with(seed, terms, SystemType::Interval2, and, &no_fire);
         system.nan_input = if nan_error { NanInput::Error } else { NanInput::Propagate };
         let mut plan = system.compile().expect("valid system");
         let columns = corner_columns(seed, &corners, n);
@@ -837,7 +875,13 @@ fn window_kernels_are_taken() {
         } else {
             TNorm::Minimum
         };
-        let (system, _) = windows_table_with(seed, (2 + seed as usize % 7, 5), and, &[NoFire::Nan]);
+        let (system, _) = windows_table_with(
+            seed,
+            (2 + seed as usize % 7, 5),
+            SystemType::Interval2,
+            and,
+            &[NoFire::Nan],
+        );
         taken += usize::from(system.compile().expect("valid system").has_window_kernel());
     }
     // About a fifth: both axes must be pairwise (trapezoids and reaches past the next peak
@@ -1103,20 +1147,30 @@ fn fused_systems_are_mostly_rule_tables() {
 /// term corners: partitions of `terms` terms that touch, leave gaps or reach over three
 /// terms, drawn per axis.
 fn windows_table(seed: u64, terms: (usize, usize)) -> (System, [Vec<f64>; 2]) {
-    let no_fire = [NoFire::Nan, NoFire::MidRange, NoFire::Value(0.25)];
-    windows_table_with(seed, terms, TNorm::Product, &no_fire)
+    windows_table_of(seed, terms, SystemType::Interval2)
 }
 
-/// [`windows_table`] under the `and` norm, with its output's no-fire policy drawn from
+/// The no-fire policies [`windows_table`] draws from.
+const WINDOWS_NO_FIRE: [NoFire; 3] = [NoFire::Nan, NoFire::MidRange, NoFire::Value(0.25)];
+
+/// [`windows_table`] of either type: a type-1 one has type-1 terms and crisp conclusions
+/// under a weighted average or sum (drawn), an IT2 one is [`windows_table`]'s.
+fn windows_table_of(seed: u64, terms: (usize, usize), kind: SystemType) -> (System, [Vec<f64>; 2]) {
+    windows_table_with(seed, terms, kind, TNorm::Product, &WINDOWS_NO_FIRE)
+}
+
+/// [`windows_table_of`] under the `and` norm, with its output's no-fire policy drawn from
 /// `no_fire`.
 fn windows_table_with(
     seed: u64,
     terms: (usize, usize),
+    kind: SystemType,
     and: TNorm,
     no_fire: &[NoFire],
 ) -> (System, [Vec<f64>; 2]) {
+    let it2 = kind == SystemType::Interval2;
     let mut rng = Rng(seed);
-    let mut system = System::new("windows", SystemType::Interval2);
+    let mut system = System::new("windows", kind);
     let mut corners = [Vec::new(), Vec::new()];
     let mut ids = Vec::new();
     for (axis, &n_terms) in [terms.0, terms.1].iter().enumerate() {
@@ -1159,7 +1213,7 @@ fn windows_table_with(
                 upper
             };
             let height = upper.height();
-            let set = if rng.chance(0.3) {
+            let set = if !it2 || rng.chance(0.3) {
                 IntervalMf::from_type1(upper)
             } else {
                 let lower = upper
@@ -1172,7 +1226,7 @@ fn windows_table_with(
         }
         ids.push(system.add_input(input).expect("valid input"));
     }
-    let interval = rng.chance(0.5);
+    let interval = it2 && rng.chance(0.5);
     let n_out = 2 + rng.below(5);
     let mut output = Output::sugeno("y", -1.0, 1.0);
     for t in 0..n_out {
@@ -1189,6 +1243,9 @@ fn windows_table_with(
         output = output.with_term(format!("c{t}"), OutputSet::Constant(set));
     }
     output.reducer = TypeReducer::Exact;
+    if !it2 && rng.chance(0.3) {
+        output.defuzzifier = Defuzzifier::WeightedSum;
+    }
     output.no_fire = rng.pick(no_fire);
     output.lock_range = rng.chance(0.3);
     let y = system.add_output(output).expect("valid output");
