@@ -427,6 +427,20 @@ impl Plan {
             && self.outputs.len() == 1
             && self.table.as_ref().is_some_and(|t| t.has_pair_kernel())
             && matches!(scratch.kernels[0], OutputKernel::PerPoint);
+        // The fused kernel's iterative reducers (KM, EKM, IASC, EIASC) reduce each lane's
+        // cells one lane at a time, after the general lane setup: where the plan has a
+        // window kernel, `Plan::eval` point by point does the same work with less (KM 72
+        // against 92 ns per point on the paper's IT2 FPD).
+        if let Some(FusedTable {
+            output: FusedOutput::Sorted { reducer },
+            ..
+        }) = &scratch.fused
+        {
+            if *reducer != TypeReducer::Exact && self.has_window_kernel() {
+                scratch.fused = None;
+                scratch.pair_per_point = true;
+            }
+        }
         scratch.needs_lower = self
             .blocks
             .iter()
