@@ -22,6 +22,7 @@ results = {key: (n, float(np.median(v))) for key, (n, v) in samples.items()}
 fastest = {key: (n, float(np.min(v))) for key, (n, v) in samples.items()}
 rounds = max(len(v) for _, v in samples.values())
 load_after = [l for l in open(work + "/results.txt") if l.startswith("load after")]
+pinned = [l.split()[1] for l in open(work + "/results.txt") if l.startswith("pinned: ")]
 
 
 def load(name, columns=1):
@@ -99,6 +100,10 @@ w("- fuzzylite %s C++ (Debian `libfuzzylite-dev`), harness `fuzzylite_harness.cp
 w("- pyfuzzylite %s, scikit-fuzzy %s, pyit2fls %s (numpy %s), Python %s; harness `py_peers.py`." % (py["pyfuzzylite"], py["scikit-fuzzy"], py["pyit2fls"], py["numpy"], platform.python_version()))
 w("- Plain C loop `plain_fpd.c` (structure of arrays, %s, -O3 -march=native): the practical limit." % gcc)
 w("- Juzzy (Java) is in no package registry, so it is not measured here.")
+if pinned and pinned[0] != "none":
+    w("- Every single-threaded run (ours, the C loop, fuzzylite, the Python peers) was pinned to CPU %s" % pinned[0])
+    w("  (`taskset`); the two-thread batches were not. Unpinned, the scheduler's moves between the")
+    w("  vCPUs slowed whole one-at-a-time loops by up to 2x in some processes (ours; fuzzylite 1.4x).")
 if load_after:
     w("- Machine %s (a shared virtual machine: single runs vary by up to 2x even when it is idle, so treat ratios within 2x of a goal as uncertain)." % load_after[0].strip())
 w("")
@@ -152,10 +157,8 @@ def ratio_pair(peer, ours):
 
 w("## Goals of issue 4")
 w("")
-w("Judged on the medians over the rounds. The fastest rounds are shown beside them: on this")
-w("machine our one-at-a-time figures are bimodal from one process to the next (the T1 FPD ran")
-w("at about 35 or about 58 ns per call in otherwise identical runs, with or without address")
-w("randomization), while fuzzylite's varied by less than 20%; the cause is not known yet.")
+w("Judged on the medians over the rounds. The fastest rounds are shown beside them: interference")
+w("on a shared machine only adds time.")
 w("")
 w("| goal | measured (median of rounds) | fastest rounds | target | |")
 w("|---|---|---|---|---|")

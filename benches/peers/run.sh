@@ -12,7 +12,8 @@
 # Env: PEERS_VENV (default /opt/goldenvenv, the golden-data venv; created if missing),
 #      N_FPD (1000000), N_TIPPER (200000), N_PYFL (20000), N_SKF (300), N_PYIT2 (300),
 #      REPS (5), ROUNDS (3: interleaved rounds of the compiled engines), SKIP_INSTALL=1
-#      to skip apt/pip.
+#      to skip apt/pip, PIN_CPU (the last CPU: where single-threaded runs are pinned;
+#      empty for none).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 HERE=$ROOT/benches/peers
@@ -59,17 +60,26 @@ RUSTFLAGS="-C target-cpu=native" CARGO_TARGET_DIR="$ROOT/target/peers-ours" \
   cargo build --release --quiet --manifest-path "$HERE/ours/Cargo.toml"
 OURS=$ROOT/target/peers-ours/release/fuzzy-peers-ours
 
-echo "== run (load before: $(cut -d' ' -f1-3 /proc/loadavg))"
+# Single-threaded runs are pinned to one CPU, every engine alike: unpinned, the scheduler's
+# moves between this virtual machine's vCPUs slowed whole one-at-a-time loops by up to 2x
+# in some processes (ours; fuzzylite's by 1.4x). PIN_CPU= (empty) turns it off.
+PIN_CPU=${PIN_CPU-$(( $(nproc) - 1 ))}
+pin() {
+  if [ -n "$PIN_CPU" ] && command -v taskset >/dev/null; then taskset -c "$PIN_CPU" "$@"; else "$@"; fi
+}
+echo "== run (load before: $(cut -d' ' -f1-3 /proc/loadavg); single-threaded runs on CPU ${PIN_CPU:-any})"
 {
   # Interleaved rounds: a slow spell of the (shared) machine then hits every engine.
   for round in $(seq "$ROUNDS"); do
     echo "round $round"
-    "$OURS" "$WORK" "$N_FPD" "$N_TIPPER" "$REPS"
-    "$WORK/bin/plain_fpd" "$WORK" "$N_FPD" "$REPS"
-    "$WORK/bin/fuzzylite_harness" "$WORK" t1_fpd "$WORK/fpd_sugeno.fll" "$WORK/fpd_points.bin" "$N_FPD" "$REPS"
-    "$WORK/bin/fuzzylite_harness" "$WORK" tipper "$WORK/tipper.fll" "$WORK/tipper_points.bin" "$N_TIPPER" "$REPS"
+    PEERS_THREADS=1 pin "$OURS" "$WORK" "$N_FPD" "$N_TIPPER" "$REPS"
+    PEERS_THREADS=2 "$OURS" "$WORK" "$N_FPD" "$N_TIPPER" "$REPS"
+    pin "$WORK/bin/plain_fpd" "$WORK" "$N_FPD" "$REPS"
+    pin "$WORK/bin/fuzzylite_harness" "$WORK" t1_fpd "$WORK/fpd_sugeno.fll" "$WORK/fpd_points.bin" "$N_FPD" "$REPS"
+    pin "$WORK/bin/fuzzylite_harness" "$WORK" tipper "$WORK/tipper.fll" "$WORK/tipper_points.bin" "$N_TIPPER" "$REPS"
   done
-  "$PY" "$HERE/py_peers.py" "$WORK" "$N_PYFL" "$N_SKF" "$N_PYIT2" 3
+  pin "$PY" "$HERE/py_peers.py" "$WORK" "$N_PYFL" "$N_SKF" "$N_PYIT2" 3
+  echo "pinned: ${PIN_CPU:-none}"
 } | tee "$WORK/results.txt"
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$WORK/results.txt"
 

@@ -114,16 +114,26 @@ fn main() {
         ("it2_fpd_bmm", common_systems::fpd(Some(0.3), bmm), &fpd_points),
         ("it2_fpd_exact", common_systems::fpd(Some(0.3), TypeReducer::Exact), &fpd_points),
     ];
+    // PEERS_THREADS=1: one-at-a-time and one-thread batches only (run.sh pins that process
+    // to one CPU); 2: two-thread batches only (unpinned); unset: all.
+    let modes = std::env::var("PEERS_THREADS").unwrap_or_default();
+    let thread_counts: &[usize] = match modes.as_str() {
+        "1" => &[1],
+        "2" => &[2],
+        _ => &[1, 2],
+    };
     for (name, system, columns) in systems {
         if only.is_some_and(|only| only != name) {
             continue;
         }
         let plan = system.compile().expect("valid system");
         let n = columns[0].len();
-        let (ns, out) = single(&plan, columns, repetitions);
-        println!("RESULT ours {name} single {n} {ns:.3}");
-        write_columns(&format!("{dir}/out/ours_{name}.bin"), &out);
-        for threads in [1, 2] {
+        let (ns, out) = single(&plan, columns, if modes == "2" { 1 } else { repetitions });
+        if modes != "2" {
+            println!("RESULT ours {name} single {n} {ns:.3}");
+            write_columns(&format!("{dir}/out/ours_{name}.bin"), &out);
+        }
+        for &threads in thread_counts {
             let (ns, batch_out) = batch(&plan, columns, repetitions, threads);
             let same = out.iter().flatten().zip(batch_out.iter().flatten()).all(|(a, b)| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()));
             assert!(same, "{name}: batch on {threads} thread(s) differs from one-at-a-time evaluation");
