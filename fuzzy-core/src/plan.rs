@@ -132,6 +132,23 @@ impl InputPlan {
     }
 }
 
+/// The two inputs of a two-input kernel admitted in input order (see [`InputPlan::admit`]),
+/// or the index of the first refused one, so that it is the one reported.
+#[inline(always)]
+pub(crate) fn admit_two(
+    plans: &[InputPlan],
+    inputs: &[f64],
+) -> core::result::Result<[f64; 2], usize> {
+    let mut x = [0.0; 2];
+    for input_idx in 0..2 {
+        x[input_idx] = plans[input_idx].admit(inputs[input_idx]);
+        if x[input_idx].is_nan() {
+            return Err(input_idx);
+        }
+    }
+    Ok(x)
+}
+
 /// One instruction of an antecedent program.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Op {

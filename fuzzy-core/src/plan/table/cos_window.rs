@@ -163,14 +163,10 @@ impl Plan {
         scratch: &mut Scratch,
         outputs: &mut [f64],
     ) -> core::result::Result<(), EvalError> {
-        // Admitted in input order, so that the first refused input is the one reported.
-        let mut x = [0.0; 2];
-        for (input_idx, plan) in kernel.admit.iter().enumerate() {
-            x[input_idx] = plan.admit(inputs[input_idx]);
-            if x[input_idx].is_nan() {
-                return self.refuse(input_idx, inputs[input_idx], outputs);
-            }
-        }
+        let x = match admit_two(&kernel.admit, inputs) {
+            Ok(x) => x,
+            Err(input_idx) => return self.refuse(input_idx, inputs[input_idx], outputs),
+        };
         let [outer, inner] = &kernel.axes;
         let (i, lo_outer, hi_outer) = outer.grades(x[outer.input % 2]);
         let (j, lo_inner, hi_inner) = inner.grades(x[inner.input % 2]);

@@ -85,14 +85,10 @@ impl Plan {
         scratch: &mut Scratch,
         outputs: &mut [f64],
     ) -> Option<core::result::Result<(), EvalError>> {
-        let mut x = [0.0; 2];
-        for (input_idx, (plan, &value)) in self.inputs.iter().zip(inputs).enumerate() {
-            let v = plan.admit(value);
-            if v.is_nan() {
-                return Some(self.refuse(input_idx, value, outputs));
-            }
-            x[input_idx % 2] = v;
-        }
+        let x = match admit_two(&self.inputs, inputs) {
+            Ok(x) => x,
+            Err(input_idx) => return Some(self.refuse(input_idx, inputs[input_idx], outputs)),
+        };
         let y = self.eval_pair(table, &x, scratch)?;
         let mut result = Ok(());
         self.publish_y(0, y, scratch, outputs, &mut result);

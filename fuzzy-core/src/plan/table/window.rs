@@ -298,14 +298,10 @@ impl Plan {
         scratch: &mut Scratch,
         outputs: &mut [f64],
     ) -> core::result::Result<(), EvalError> {
-        // Admitted in input order, so that the first refused input is the one reported.
-        let mut x = [0.0; 2];
-        for (input_idx, plan) in kernel.admit.iter().enumerate() {
-            x[input_idx] = plan.admit(inputs[input_idx]);
-            if x[input_idx].is_nan() {
-                return self.refuse(input_idx, inputs[input_idx], outputs);
-            }
-        }
+        let x = match admit_two(&kernel.admit, inputs) {
+            Ok(x) => x,
+            Err(input_idx) => return self.refuse(input_idx, inputs[input_idx], outputs),
+        };
         const MIN_RECIPROCAL: u8 = MIN | RECIPROCAL;
         const MIN_PLATEAU: u8 = MIN | PLATEAU;
         const MIN_RECIPROCAL_PLATEAU: u8 = MIN | RECIPROCAL | PLATEAU;
