@@ -282,16 +282,21 @@ mod tests {
         system
     }
 
+    /// The fused kernel of `plan`'s first output, which must have one.
+    fn kernel_of(plan: &Plan) -> &super::MaxCentroid {
+        match &plan.outputs[0].kind {
+            plan::OutputKind::Mamdani {
+                max_centroid: Some(kernel),
+                ..
+            } => kernel,
+            _ => panic!("the output is admitted"),
+        }
+    }
+
     #[test]
     fn the_tipper_keeps_the_blocks_its_sets_reach() {
         let plan = tipper_like().compile().expect("valid system");
-        let plan::OutputKind::Mamdani {
-            max_centroid: Some(kernel),
-            ..
-        } = &plan.outputs[0].kind
-        else {
-            panic!("the output is admitted");
-        };
+        let kernel = kernel_of(&plan);
         // Samples 0..=32, 33..=66 and 67..=99 are non-zero: 13 blocks of 8, two holding two
         // sets, so two cells per block; the two rules concluding `generous` share its set.
         assert_eq!(kernel.n_cells, 2);
@@ -310,13 +315,7 @@ mod tests {
         // Validated systems fire in [0, 1] (or NaN); the guard keeps the kernel exact
         // should that change.
         let plan = tipper_like().compile().expect("valid system");
-        let plan::OutputKind::Mamdani {
-            max_centroid: Some(kernel),
-            ..
-        } = &plan.outputs[0].kind
-        else {
-            panic!("the output is admitted");
-        };
+        let kernel = kernel_of(&plan);
         assert_eq!(kernel.centroid(&[0.0, f64::INFINITY, 0.5, 0.0]), None);
         assert!(kernel
             .centroid(&[0.0, 0.0, 0.0, f64::NAN])
