@@ -26,7 +26,9 @@
 //! output column in chunks, with each chunk's grades on the stack and every cell's sums in
 //! registers over groups of 8 points (type-1 weighted averages, IT2 BMM and Nie-Tan), or,
 //! for the reducers that sort (KM, exact, ..), the few fired cells of each point sorted as
-//! the scalar pair kernel sorts them and reduced by the scalar reducer. The exact reducer
+//! the scalar pair kernel sorts them and reduced by the scalar reducer (where the plan has
+//! a window kernel, the iterative reducers take [`Plan::eval`] point by point instead,
+//! which is faster than that per-lane reduction). The exact reducer
 //! runs over lanes instead: where every point's positive grades lie in two adjacent terms
 //! per axis (the paper's partitions), over each point's 2 x 2 window of cells in an order
 //! fixed when the kernel is chosen (`batch/window.rs`), else over the sorted cells.
