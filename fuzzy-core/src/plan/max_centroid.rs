@@ -38,6 +38,9 @@ pub(crate) struct MaxCentroid {
     cells: Vec<[f64; SUM_LANES]>,
     /// Indexed by cell: its set (an index of the merged strengths, below `MAX_SETS`).
     cell_set: Vec<u32>,
+    /// Indexed by kept block: true when more than one set reaches it (the padding cells of
+    /// the others are skipped: a branch whose pattern is the same at every call).
+    shared: Vec<bool>,
     /// The output's links as (rule, set): rules concluding one set merge their strengths
     /// (see `Link::same_set`).
     link_sets: Vec<(u32, u32)>,
@@ -122,6 +125,7 @@ impl MaxCentroid {
             xs: Vec::new(),
             cells: Vec::new(),
             cell_set: Vec::new(),
+            shared: Vec::new(),
             link_sets,
         };
         for (block, sets) in &blocks {
@@ -129,6 +133,7 @@ impl MaxCentroid {
             kernel.xs.push(core::array::from_fn(|l| {
                 xs.get(first + l).map_or(0.0, |&x| x)
             }));
+            kernel.shared.push(sets.len() > 1);
             for k in 0..n_cells {
                 match sets.get(k) {
                     Some(&set) => {
@@ -196,11 +201,12 @@ impl MaxCentroid {
         debug_assert_eq!(self.cells.len(), self.xs.len() * CELLS);
         let mut area = [0.0; SUM_LANES];
         let mut moment = [0.0; SUM_LANES];
-        for ((x, cells), sets) in self
+        for (((x, cells), sets), &shared) in self
             .xs
             .iter()
             .zip(self.cells.chunks_exact(CELLS))
             .zip(self.cell_set.chunks_exact(CELLS))
+            .zip(&self.shared)
         {
             // `infer` fills the window with max's identity 0 before aggregating, and
             // `max(0, m)` selects `m` for every `m >= 0` (a strength and a grade are not
@@ -209,6 +215,10 @@ impl MaxCentroid {
             let w = merged[sets[0] as usize % MAX_SETS];
             let mut agg: [f64; SUM_LANES] = core::array::from_fn(|l| implied(w, cells[0][l]));
             for k in 1..CELLS {
+                // A padding cell leaves the aggregate as it is.
+                if !shared {
+                    break;
+                }
                 let w = merged[sets[k] as usize % MAX_SETS];
                 for l in 0..SUM_LANES {
                     let m = implied(w, cells[k][l]);
@@ -303,6 +313,8 @@ mod tests {
         assert_eq!(kernel.xs.len(), 13);
         assert_eq!(kernel.cells.len(), 26);
         assert_eq!(kernel.cell_set[8..12], [0, 1, 1, 0]);
+        assert_eq!(kernel.shared.iter().filter(|&&two| two).count(), 2);
+        assert!(kernel.shared[4] && kernel.shared[8]);
         assert_eq!(kernel.link_sets, [(0, 0), (1, 1), (2, 2), (3, 2)]);
         // The padding past the grid's 100 samples, and of blocks reached by one set.
         assert_eq!(kernel.xs[12][4..], [0.0; 4]);
