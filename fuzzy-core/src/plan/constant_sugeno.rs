@@ -4,8 +4,9 @@
 //! The general path (`infer.rs`'s `weighted`) skips the links whose rule did not fire
 //! (strength 0, or NaN). Here they add `0` to the sum of strengths and `0 * z`, a zero,
 //! to the sum of products: both sums start at +0, so they are never -0 (`x + y` is -0
-//! only when both are), and adding a zero of either sign leaves them as they are. So the sums are the general path's bit
-//! for bit, where an unpredictable branch per link cost more than the two additions.
+//! only when both are), and adding a zero of either sign leaves them as they are. So the
+//! sums are the general path's bit for bit, where an unpredictable branch per link cost
+//! more than the two additions.
 
 use super::infer::weighted_y;
 use super::*;
