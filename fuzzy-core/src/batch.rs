@@ -470,24 +470,11 @@ impl Plan {
                     weighted_sum,
                 });
         }
-        let OutputKind::Sugeno {
-            reducer,
-            cos: Some(cos),
-            grouping: None,
-            ..
-        } = &self.outputs[0].kind
-        else {
-            return None;
-        };
-        let one_point_per_rule = cos.rule.len() == self.rules.len()
-            && cos.rule.iter().enumerate().all(|(k, &r)| r as usize == k);
-        if self.kind != SystemType::Interval2
-            || !one_point_per_rule
-            || !cos.mid.iter().all(|m| m.is_finite())
-        {
+        let (reducer, cos) = self.table_cos_output(scratch)?;
+        if !cos.mid.iter().all(|m| m.is_finite()) {
             return None;
         }
-        let bmm = match *reducer {
+        let bmm = match reducer {
             TypeReducer::Bmm { m, n } => Some((m, n)),
             TypeReducer::NieTan => None,
             _ => return None,
@@ -1673,13 +1660,23 @@ impl Plan {
     /// the sorted fired cells (see `pair_cos` in plan/table/pair.rs), when the rest of a
     /// [`FusedTable`] applies: the conditions of [`Plan::table_kernel`] but the reducer.
     fn sorted_output(&self, scratch: &BatchScratch) -> Option<FusedOutput> {
-        let table = self.table.as_ref()?;
+        if !self.table.as_ref()?.has_pair_kernel() {
+            return None;
+        }
+        let (reducer, cos) = self.table_cos_output(scratch)?;
+        let finite = cos.left_c.iter().chain(&cos.right_c).all(|c| c.is_finite());
+        (finite && reducer.ignores_unfired()).then_some(FusedOutput::Sorted { reducer })
+    }
+
+    /// The only output of an IT2 plan whose rules fire by the product on finite grades
+    /// (the fused kernels' common ground), when it is an ungrouped Sugeno output with one
+    /// centre-of-sets point per rule, in rule order: its reducer and points.
+    fn table_cos_output(&self, scratch: &BatchScratch) -> Option<(TypeReducer, &CosPoints)> {
         let and = self.blocks.first()?.and;
         if !scratch.finite_grades
             || self.outputs.len() != 1
             || and != TNorm::Product
             || self.kind != SystemType::Interval2
-            || !table.has_pair_kernel()
         {
             return None;
         }
@@ -1692,13 +1689,12 @@ impl Plan {
         else {
             return None;
         };
-        let one_point_per_rule = cos.rule.len() == self.rules.len()
-            && cos.left_rule.len() == self.rules.len()
-            && cos.right_rule.len() == self.rules.len()
+        let n = self.rules.len();
+        let one_point_per_rule = cos.rule.len() == n
+            && cos.left_rule.len() == n
+            && cos.right_rule.len() == n
             && cos.rule.iter().enumerate().all(|(k, &r)| r as usize == k);
-        let finite = cos.left_c.iter().chain(&cos.right_c).all(|c| c.is_finite());
-        (one_point_per_rule && finite && reducer.ignores_unfired())
-            .then_some(FusedOutput::Sorted { reducer: *reducer })
+        one_point_per_rule.then_some((*reducer, cos))
     }
 
     /// The [`FusedTable`] of a plan whose [`TableKernel`] applies, when its pieces have
