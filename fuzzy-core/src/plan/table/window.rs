@@ -74,9 +74,6 @@ struct MinFormTerms {
     d: [f64; MAX_TERMS],
     rise: [f64; MAX_TERMS],
     fall: [f64; MAX_TERMS],
-    /// Some term has a plateau (`b < c`): only then is `min(.., 1)` needed, a triangle's
-    /// minimum of its sides being at most 1 (see `select.rs`).
-    plateau: bool,
 }
 
 impl Default for MinFormTerms {
@@ -86,23 +83,25 @@ impl Default for MinFormTerms {
             d: [0.0; MAX_TERMS],
             rise: [1.0; MAX_TERMS],
             fall: [1.0; MAX_TERMS],
-            plateau: false,
         }
     }
 }
 
 impl MinFormTerms {
     /// The terms of `shapes`, when each of its `n` terms has height 1 and the
-    /// `trapezoid_min` form (`height * grade` is then the grade itself).
-    fn of(shapes: &AxisShapes, n: usize) -> Option<Self> {
+    /// `trapezoid_min` form (`height * grade` is then the grade itself), and whether some
+    /// term has a plateau (`b < c`): only then is `min(.., 1)` needed, a triangle's
+    /// minimum of its sides being at most 1 (see `select.rs`).
+    fn of(shapes: &AxisShapes, n: usize) -> Option<(Self, bool)> {
         let mut terms = MinFormTerms::default();
+        let mut plateau = false;
         for k in 0..n {
             let term = shapes.min_form(k).filter(|term| term.height == 1.0)?;
             [terms.a[k], terms.d[k]] = term.feet;
             [terms.rise[k], terms.fall[k]] = term.widths;
-            terms.plateau |= term.plateau;
+            plateau |= term.plateau;
         }
-        Some(terms)
+        Some((terms, plateau))
     }
 
     /// Every term's upper grade at a non-NaN `x` by `trapezoid_min`, lane by lane (the
@@ -230,8 +229,10 @@ impl Table {
         let reciprocal = axes[0].shapes.reciprocal();
         let min_form = |pos: usize| MinFormTerms::of(shapes[pos], pair[pos].terms);
         let form = match (min_form(outer), min_form(inner)) {
-            (Some(first), Some(second)) if reciprocal == axes[1].shapes.reciprocal() => {
-                let plateau = first.plateau || second.plateau;
+            (Some((first, plateau_first)), Some((second, plateau_second)))
+                if reciprocal == axes[1].shapes.reciprocal() =>
+            {
+                let plateau = plateau_first || plateau_second;
                 [axes[0].terms, axes[1].terms] = [first, second];
                 MIN | if reciprocal { RECIPROCAL } else { 0 } | if plateau { PLATEAU } else { 0 }
             }
