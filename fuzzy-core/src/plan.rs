@@ -13,7 +13,6 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 mod compile;
-mod constant_sugeno;
 mod fire;
 mod grade;
 mod infer;
@@ -21,6 +20,7 @@ mod max_centroid;
 mod scratch;
 mod sparse;
 mod table;
+mod weighted_sugeno;
 
 pub(crate) use table::PairLayout;
 
@@ -252,6 +252,12 @@ pub(crate) struct BlockPlan {
     pub(crate) and: TNorm,
     pub(crate) or: SNorm,
     pub(crate) activation: Activation,
+    /// The strengths a type-1 block keeps as they are computed: its threshold, or every
+    /// strength under the other activations.
+    pub(crate) keep: fire::Keep,
+    /// True when every rule of the block has a short form other than
+    /// [`ShortForm::Program`].
+    pub(crate) short_only: bool,
     pub(crate) rules: Range<u32>,
 }
 
@@ -352,9 +358,9 @@ pub(crate) enum OutputKind {
         /// The same points resolved to rules and consequents (constant, ungrouped IT2
         /// outputs), for the batch kernels.
         cos: Option<CosPoints>,
-        /// The branch-free weighted average, for the outputs it admits (see
-        /// [`constant_sugeno::ConstantSugeno::new`]).
-        constant: Option<constant_sugeno::ConstantSugeno>,
+        /// The weighted average over flat consequents, for the outputs it admits (see
+        /// [`weighted_sugeno::WeightedSugeno::new`]).
+        weighted: Option<weighted_sugeno::WeightedSugeno>,
     },
     Tsukamoto {
         weighted_sum: bool,

@@ -98,10 +98,15 @@ impl Compiler {
                     short,
                 });
             }
+            let block_rules = &rules[first as usize..];
             blocks.push(BlockPlan {
                 and: block.and,
                 or: block.or,
                 activation: block.activation,
+                keep: super::fire::Keep::of(block.activation),
+                short_only: block_rules
+                    .iter()
+                    .all(|rule| rule.short != ShortForm::Program),
                 rules: first..rules.len() as u32,
             });
         }
@@ -332,10 +337,11 @@ impl Compiler {
                         }
                         _ => None,
                     };
-                    let constant = super::constant_sugeno::ConstantSugeno::new(
+                    let weighted = super::weighted_sugeno::WeightedSugeno::new(
                         system.kind(),
                         output.aggregation,
                         weighted_sum,
+                        system.inputs().len(),
                         &self.links[links.start as usize..links.end as usize],
                         &consequents,
                     );
@@ -346,7 +352,7 @@ impl Compiler {
                         reducer: output.reducer,
                         orders,
                         cos,
-                        constant,
+                        weighted,
                     }
                 }
                 OutputMethod::Tsukamoto => {

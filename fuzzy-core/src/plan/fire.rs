@@ -4,6 +4,7 @@
 
 use super::*;
 use crate::norm::{with_snorm, with_tnorm};
+use crate::rule::Comparison;
 
 impl Plan {
     /// A rule's antecedent grade: `and` chains folded directly (the interpreter's
@@ -53,47 +54,60 @@ impl Plan {
     /// [`Plan::fire_block`] of a type-1 plan. Its grades are points (`mu_lo == mu_hi`), on
     /// which the interval computation repeats each operation on two equal operands: the
     /// upper grades alone give both ends, bit for bit (and `ordered_lower` keeps them).
+    ///
+    /// A threshold looks at one rule at a time: it is applied as each strength is computed
+    /// (`block.keep`), not in a pass of its own. The other activations rank or sum the
+    /// whole block afterwards.
+    #[inline]
     fn fire_block_type1(&self, block: &BlockPlan, scratch: &mut Scratch) {
-        // A threshold looks at one rule at a time: it is applied as each strength is
-        // computed (the same comparison, zero where it fails), not in a pass of its own.
-        // The other activations rank or sum the whole block afterwards.
-        match block.activation {
-            Activation::General => self.fire_block_type1_with(block, scratch, |w| w),
-            Activation::Threshold {
-                comparison,
-                threshold,
-            } => self.fire_block_type1_with(block, scratch, |w| {
-                if comparison.holds(w, threshold) {
-                    w
-                } else {
-                    0.0
-                }
-            }),
-            activation => {
-                self.fire_block_type1_with(block, scratch, |w| w);
-                let range = block.rules.start as usize..block.rules.end as usize;
-                activate(activation, range, scratch);
-            }
+        if block.short_only {
+            self.fire_short_rules_type1(block, scratch);
+        } else {
+            self.fire_long_rules_type1(block, scratch);
+        }
+        if !matches!(
+            block.activation,
+            Activation::General | Activation::Threshold { .. }
+        ) {
+            let range = block.rules.start as usize..block.rules.end as usize;
+            activate(block.activation, range, scratch);
         }
     }
 
-    /// [`Plan::fire_block_type1`] with `keep` applied to each rule's strength.
-    #[inline(always)]
-    fn fire_block_type1_with(
-        &self,
-        block: &BlockPlan,
-        scratch: &mut Scratch,
-        keep: impl Fn(f64) -> f64 + Copy,
-    ) {
-        // Each pair of norms gets a loop of its own, with the norms inlined rather than
-        // dispatched at every application (the same `apply`, so the same bits).
-        with_tnorm!(block.and, |and| with_snorm!(block.or, |or| {
-            self.fire_rules_type1(block, scratch, and, or, keep)
-        }))
+    /// The strengths of a type-1 block whose rules all have short forms: one grade, or
+    /// one norm of two, dispatched per rule (a predictable jump), which costs less than
+    /// the setup of a loop per pair of norms on the few rules of a small system.
+    #[inline]
+    fn fire_short_rules_type1(&self, block: &BlockPlan, scratch: &mut Scratch) {
+        let range = block.rules.start as usize..block.rules.end as usize;
+        let rules = &self.rules[range.clone()];
+        let mu = scratch.mu_hi.as_slice();
+        let w_lo = &mut scratch.w_lo[range.clone()];
+        let w_hi = &mut scratch.w_hi[range];
+        for ((rule, lo), hi) in rules.iter().zip(w_lo).zip(w_hi) {
+            let grade = match rule.short {
+                ShortForm::Load(a) => mu[a as usize],
+                ShortForm::And(a, b) => block.and.apply(mu[a as usize], mu[b as usize]),
+                ShortForm::Or(a, b) => block.or.apply(mu[a as usize], mu[b as usize]),
+                ShortForm::Program => unreachable!("a block of short forms has no program"),
+            };
+            let w = block.keep.apply(rule.weight * grade);
+            *lo = w;
+            *hi = w;
+        }
     }
 
-    /// The strengths of a type-1 block's rules, with its norms `and` and `or`, each passed
-    /// through `keep`.
+    /// The strengths of a type-1 block with rules of any form. Each pair of norms gets a
+    /// loop of its own, with the norms inlined rather than dispatched at every
+    /// application of a long antecedent (the same `apply`, so the same bits).
+    #[inline(never)]
+    fn fire_long_rules_type1(&self, block: &BlockPlan, scratch: &mut Scratch) {
+        with_tnorm!(block.and, |and| with_snorm!(block.or, |or| {
+            self.fire_rules_type1(block, scratch, and, or)
+        }));
+    }
+
+    /// The strengths of a type-1 block's rules, with its norms `and` and `or`.
     #[inline(always)]
     fn fire_rules_type1(
         &self,
@@ -101,7 +115,6 @@ impl Plan {
         scratch: &mut Scratch,
         and: impl Fn(f64, f64) -> f64 + Copy,
         or: impl Fn(f64, f64) -> f64 + Copy,
-        keep: impl Fn(f64) -> f64,
     ) {
         let range = block.rules.start as usize..block.rules.end as usize;
         // Slices of the block's length, so that the loop checks no bounds but the slots'.
@@ -110,7 +123,9 @@ impl Plan {
         let w_lo = &mut scratch.w_lo[range.clone()];
         let w_hi = &mut scratch.w_hi[range];
         for ((rule, lo), hi) in rules.iter().zip(w_lo).zip(w_hi) {
-            let w = keep(rule.weight * self.rule_grade_type1(rule, mu, stack, and, or));
+            let w = block
+                .keep
+                .apply(rule.weight * self.rule_grade_type1(rule, mu, stack, and, or));
             *lo = w;
             *hi = w;
         }
@@ -303,6 +318,135 @@ pub(crate) fn activate(activation: Activation, range: Range<usize>, scratch: &mu
                     clear(i as usize, w_lo, w_hi);
                 }
             }
+        }
+    }
+}
+
+/// A type-1 block's threshold as the strengths it keeps: `w` is kept when
+/// `(lo <= w && w <= hi) != outside`, and replaced by 0 otherwise. Every [`Comparison`]
+/// with a threshold is such a range (`w > t` is `w >= next_up(t)`), so the test is two
+/// comparisons without a dispatch per rule. Keeping every strength, NaN included, is the
+/// empty range taken from outside.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Keep {
+    lo: f64,
+    hi: f64,
+    outside: bool,
+}
+
+impl Keep {
+    const EMPTY: (f64, f64) = (f64::INFINITY, f64::NEG_INFINITY);
+
+    /// What `activation` keeps as each strength is computed: its threshold's range, or
+    /// every strength.
+    pub(crate) fn of(activation: Activation) -> Keep {
+        let Activation::Threshold {
+            comparison,
+            threshold: t,
+        } = activation
+        else {
+            return Keep::range(Keep::EMPTY, true);
+        };
+        if t.is_nan() {
+            // Every comparison with NaN fails but `!=`.
+            return Keep::range(Keep::EMPTY, comparison == Comparison::NotEqual);
+        }
+        let inf = f64::INFINITY;
+        match comparison {
+            Comparison::Less if t == -inf => Keep::range(Keep::EMPTY, false),
+            Comparison::Less => Keep::range((-inf, t.next_down()), false),
+            Comparison::LessOrEqual => Keep::range((-inf, t), false),
+            Comparison::Equal => Keep::range((t, t), false),
+            Comparison::NotEqual => Keep::range((t, t), true),
+            Comparison::GreaterOrEqual => Keep::range((t, inf), false),
+            Comparison::Greater if t == inf => Keep::range(Keep::EMPTY, false),
+            Comparison::Greater => Keep::range((t.next_up(), inf), false),
+        }
+    }
+
+    fn range((lo, hi): (f64, f64), outside: bool) -> Keep {
+        Keep { lo, hi, outside }
+    }
+
+    /// `w` if it is kept, else 0.
+    #[inline(always)]
+    pub(crate) fn apply(self, w: f64) -> f64 {
+        if (self.lo <= w && w <= self.hi) != self.outside {
+            w
+        } else {
+            0.0
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Strengths and thresholds where the ranges could go wrong: zeros of both signs,
+    /// infinities, NaN, subnormals and the neighbours of each.
+    fn edges() -> Vec<f64> {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            f64::MIN_POSITIVE,
+            5e-324,
+            -5e-324,
+            1e-6,
+            0.5,
+            1.0,
+            -1.0,
+            f64::MAX,
+            f64::MIN,
+        ];
+        let neighbours: Vec<f64> = values
+            .iter()
+            .flat_map(|&v: &f64| [v.next_up(), v.next_down()])
+            .collect();
+        values.extend(neighbours);
+        values
+    }
+
+    #[test]
+    fn keep_is_the_threshold_comparison() {
+        let comparisons = [
+            Comparison::Less,
+            Comparison::LessOrEqual,
+            Comparison::Equal,
+            Comparison::NotEqual,
+            Comparison::GreaterOrEqual,
+            Comparison::Greater,
+        ];
+        for comparison in comparisons {
+            for &threshold in &edges() {
+                let keep = Keep::of(Activation::Threshold {
+                    comparison,
+                    threshold,
+                });
+                for &w in &edges() {
+                    let expected = if comparison.holds(w, threshold) {
+                        w
+                    } else {
+                        0.0
+                    };
+                    assert_eq!(
+                        keep.apply(w).to_bits(),
+                        expected.to_bits(),
+                        "{w:?} {comparison:?} {threshold:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn other_activations_keep_every_strength() {
+        let keep = Keep::of(Activation::General);
+        for &w in &edges() {
+            assert_eq!(keep.apply(w).to_bits(), w.to_bits());
         }
     }
 }

@@ -13,7 +13,7 @@ impl Plan {
     /// returning its `y`: a float comes back in a register, where a returned `Reduced`
     /// goes through memory and its piecewise stores stall the copy that reads them back.
     ///
-    /// The fused kernels of type-1 outputs (`max_centroid.rs`, `constant_sugeno.rs`) are
+    /// The fused kernels of type-1 outputs (`max_centroid.rs`, `weighted_sugeno.rs`) are
     /// tried here, before the general path's setup. Recording evaluations take the
     /// general path, so that tests comparing the two cover the kernels.
     #[inline]
@@ -34,9 +34,9 @@ impl Plan {
                     }
                 }
                 OutputKind::Sugeno {
-                    constant: Some(kernel),
+                    weighted: Some(kernel),
                     ..
-                } => return scratch.set_point(output_idx, kernel.y(&scratch.w_hi)),
+                } => return scratch.set_point(output_idx, kernel.y(&scratch.w_hi, &scratch.x)),
                 _ => {}
             }
         }
