@@ -174,6 +174,27 @@ impl Plan {
         scratch: &mut Scratch,
     ) -> f64 {
         match &output.kind {
+            // The flat consequents of the weighted-average kernel, in link order (recording
+            // evaluations take the general loop below, which tests compare with it).
+            OutputKind::Sugeno {
+                weighted: Some(kernel),
+                ..
+            } if !scratch.recording => {
+                let by_rule = &tables.by_rule[output_idx];
+                let mut sum_w = 0.0;
+                let mut sum_wz = 0.0;
+                for &rule_idx in &scratch.active_rules[..scratch.n_active] {
+                    let w = scratch.w_hi[rule_idx as usize];
+                    if w > 0.0 {
+                        let links = by_rule[rule_idx as usize]..by_rule[rule_idx as usize + 1];
+                        for link_idx in links {
+                            sum_w += w;
+                            sum_wz += w * kernel.z(link_idx as usize, &scratch.x);
+                        }
+                    }
+                }
+                scratch.set_point(output_idx, kernel.finish(sum_w, sum_wz))
+            }
             OutputKind::Sugeno {
                 weighted_sum,
                 grouping: None,

@@ -113,17 +113,34 @@ impl WeightedSugeno {
         for link in &self.links {
             let g = w[link.rule as usize];
             if g > 0.0 {
-                let (start, end) = (link.coefficients.0 as usize, link.coefficients.1 as usize);
-                // `Linear::eval`'s fold, in its order.
-                let z = self.coefficients[start..end]
-                    .iter()
-                    .zip(x)
-                    .fold(link.constant, |acc, (c, x)| acc + c * x);
                 sum_w += g;
-                sum_wz += g * z;
+                sum_wz += g * self.value(link, x);
             }
         }
         weighted_y(sum_w, sum_wz, self.weighted_sum)
+    }
+
+    /// The consequent of the output's link `link_idx` (indexed from its first link) at the
+    /// admitted inputs `x`.
+    #[inline]
+    pub(super) fn z(&self, link_idx: usize, x: &[f64]) -> f64 {
+        self.value(&self.links[link_idx], x)
+    }
+
+    /// The output's `y` from its sums of strengths and of weighted consequents.
+    #[inline]
+    pub(super) fn finish(&self, sum_w: f64, sum_wz: f64) -> f64 {
+        weighted_y(sum_w, sum_wz, self.weighted_sum)
+    }
+
+    /// `link`'s consequent at `x`: `Linear::eval`'s fold, in its order.
+    #[inline]
+    fn value(&self, link: &SugenoLink, x: &[f64]) -> f64 {
+        let (start, end) = (link.coefficients.0 as usize, link.coefficients.1 as usize);
+        self.coefficients[start..end]
+            .iter()
+            .zip(x)
+            .fold(link.constant, |acc, (c, x)| acc + c * x)
     }
 }
 
