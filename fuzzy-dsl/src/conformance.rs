@@ -269,7 +269,7 @@ pub fn read_dataset(system: &System, data: &str) -> Result<Dataset, String> {
         let values: Vec<f64> = line
             .split_whitespace()
             .map(|w| {
-                crate::formats::parse_number(w)
+                crate::formats::common::parse_number(w)
                     .ok_or_else(|| format!("row {}: '{w}' is not a number", row_idx + 1))
             })
             .collect::<Result<_, _>>()?;

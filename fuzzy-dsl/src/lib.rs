@@ -46,22 +46,19 @@ pub mod codegen;
 pub mod conformance;
 pub mod diagnostics;
 mod error;
-pub mod fcl;
 pub mod files;
-pub mod fis;
-pub mod fll;
 pub mod formats;
 pub mod formula;
 mod lower;
 mod parse;
 mod print;
 mod raise;
-pub mod t2fis;
 
 use std::path::Path;
 
 pub use diagnostics::{render, Diagnostic, Label};
 pub use error::Error;
+pub use formats::{fcl, fis, fll, t2fis};
 pub use parse::{MAX_CONDITION_DEPTH, MAX_DEPTH, MAX_NESTING, MAX_SOURCE_LEN};
 pub use print::print;
 pub use raise::{raise, RaiseError};

@@ -2,7 +2,6 @@
 //! inputs, type-1 and interval.
 
 use fuzzy_core::formula::Var;
-
 use fuzzy_core::Formula;
 use fuzzy_core::{IntervalLinear, Linear, OutputSet, SystemType};
 

@@ -2,7 +2,6 @@
 //! and membership functions, with their aliases, and the lookups that read them.
 
 use fuzzy_core::mf::Shape;
-
 use fuzzy_core::{
     Comparison, Defuzzifier, Hedge, NanInput, OutOfRange, SNorm, SystemType, TNorm, TypeReducer,
 };

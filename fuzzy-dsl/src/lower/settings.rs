@@ -34,7 +34,7 @@ pub(super) struct SystemSettings {
     pub(super) nan_input: Option<NanInput>,
 }
 
-pub(super) const SYSTEM_KEYS: &[&str] = &[
+const SYSTEM_KEYS: &[&str] = &[
     "type",
     "and",
     "or",

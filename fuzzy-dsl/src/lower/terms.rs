@@ -4,7 +4,6 @@
 use std::collections::HashMap;
 
 use fuzzy_core::mf::Shape;
-
 use fuzzy_core::{IntervalMf, Mf, SystemType};
 
 use crate::ast::{ArgValue, Call, Expr, LowerModifier, MfTerm, Span};

@@ -1,6 +1,6 @@
 //! File formats by extension: loading and saving a [`System`] as `.fz`, MATLAB `.fis`,
-//! fuzzylite `.fll`, IEC 61131-7 `.fcl`, IT2-FLS toolbox `.t2fis` or JSON, and the helpers
-//! the importers share.
+//! fuzzylite `.fll`, IEC 61131-7 `.fcl`, IT2-FLS toolbox `.t2fis` or JSON; one module per
+//! format, and what the importers share in `common`.
 //!
 //! Reach for [`load_path`] and [`save_path`] (every error is a [`crate::Error`]); the
 //! per-format modules ([`crate::fis`], [`crate::fll`], [`crate::fcl`], [`crate::t2fis`],
@@ -10,14 +10,22 @@
 // import error; boxing it would only complicate every caller.
 #![allow(clippy::result_large_err)]
 
+pub mod fcl;
+pub mod fis;
+pub mod fll;
+pub mod json;
+pub mod t2fis;
+
+pub(crate) mod common;
+
 use std::fmt;
 use std::path::Path;
 
 use fuzzy_core::System;
 
-use crate::ast::Span;
-use crate::diagnostics::Diagnostic;
 use crate::Error;
+
+pub use common::{number, write_number};
 
 /// A file format the toolkit reads and writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -247,179 +255,6 @@ pub fn save_path(system: &System, path: &Path) -> Result<(), Error> {
     Ok(())
 }
 
-/// JSON: `serde_json` of [`System`], both ways.
-pub mod json {
-    use super::{ExportError, Span};
-    use crate::diagnostics::Diagnostic;
-    use crate::Error;
-    use fuzzy_core::System;
-
-    /// Reads a system from JSON and validates it ([`System::validate`]).
-    ///
-    /// # Errors
-    /// [`Error::Invalid`] with a diagnostic at serde's line and column, or at the start
-    /// for a system that does not validate.
-    pub fn read(source: &str, file_name: &str) -> Result<System, Error> {
-        read_diagnosed(source, file_name).map_err(|d| Error::invalid(vec![d], source, file_name))
-    }
-
-    fn read_diagnosed(source: &str, file_name: &str) -> Result<System, Diagnostic> {
-        let system: System = serde_json::from_str(source).map_err(|error| {
-            let offset = offset_of(source, error.line(), error.column());
-            let message = error.to_string();
-            // serde_json appends " at line L column C"; the diagnostic says where already.
-            let message = message
-                .split(" at line ")
-                .next()
-                .unwrap_or(&message)
-                .to_owned();
-            Diagnostic::new(
-                source,
-                file_name,
-                Span::new(offset, offset),
-                format!("invalid system json: {message}"),
-            )
-        })?;
-        system.validate().map_err(|error| {
-            Diagnostic::new(
-                source,
-                file_name,
-                Span::new(0, 0),
-                format!("invalid system: {error}"),
-            )
-        })?;
-        Ok(system)
-    }
-
-    /// Writes a system as pretty-printed JSON.
-    ///
-    /// # Errors
-    /// Non-finite numbers (JSON has no infinities; serde_json writes them as `null`, which
-    /// does not read back), for instance an infinite trapezoid shoulder.
-    pub fn write(system: &System) -> Result<String, ExportError> {
-        let text = serde_json::to_string_pretty(system)
-            .map_err(|e| ExportError::new("json", e.to_string()))?;
-        // serde_json writes non-finite numbers as `null`, which does not read back.
-        match serde_json::from_str::<System>(&text) {
-            Ok(back) if back == *system => Ok(text),
-            _ => Err(ExportError::new(
-                "json",
-                "the system holds a non-finite number (such as an infinite shoulder), which json cannot express",
-            )),
-        }
-    }
-
-    /// Byte offset of serde's 1-based line and column (column 0 means the line start).
-    fn offset_of(source: &str, line: usize, column: usize) -> usize {
-        let mut offset = 0;
-        for (idx, text) in source.split_inclusive('\n').enumerate() {
-            if idx + 1 == line {
-                return offset + column.saturating_sub(1).min(text.len());
-            }
-            offset += text.len();
-        }
-        source.len()
-    }
-}
-
-/// Parses a number as the importers accept it: Rust's `f64` syntax plus `inf`, `-inf`,
-/// `Inf`, `nan`, `NaN` (case-insensitive).
-pub(crate) fn parse_number(text: &str) -> Option<f64> {
-    let t = text.strip_prefix('+').unwrap_or(text);
-    if let Ok(v) = t.parse::<f64>() {
-        return Some(v);
-    }
-    match t.to_ascii_lowercase().as_str() {
-        "inf" | "infinity" => Some(f64::INFINITY),
-        "-inf" | "-infinity" => Some(f64::NEG_INFINITY),
-        "nan" | "-nan" => Some(f64::NAN),
-        _ => None,
-    }
-}
-
-/// Formats a number so that it reads back exactly, in its shortest round-trip form:
-/// plain decimals for exponents from -7 to 20 (`0.1`, `2.5`, `100`), scientific notation
-/// outside (`1e308`, `1.5e-9`), and `inf`, `-inf`, `nan` for the specials. Every number
-/// the crate and the `fuzzy` tool write goes through here, so NaN is written one way.
-#[must_use]
-pub fn number(v: f64) -> String {
-    let mut text = String::new();
-    write_number(&mut text, v);
-    text
-}
-
-/// [`number`], appended to `out` (no allocation once `out` has room: for CSV writers).
-pub fn write_number(out: &mut String, v: f64) {
-    use std::fmt::Write as _;
-    let magnitude = v.abs();
-    // Writing into a String cannot fail.
-    let _ = if v.is_nan() {
-        out.write_str("nan")
-    } else if v.is_infinite() {
-        out.write_str(if v > 0.0 { "inf" } else { "-inf" })
-    } else if magnitude == 0.0 || (1e-7..1e21).contains(&magnitude) {
-        write!(out, "{v}")
-    } else {
-        write!(out, "{v:e}")
-    };
-}
-
-/// A line of a source with its byte offset.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Line<'a> {
-    /// The text, without the line break.
-    pub text: &'a str,
-    /// Byte offset of `text` in the source.
-    pub start: usize,
-}
-
-impl Line<'_> {
-    /// The span of `part`, a subslice of `self.text`.
-    pub fn span_of(&self, part: &str) -> Span {
-        let offset = part.as_ptr() as usize - self.text.as_ptr() as usize;
-        debug_assert!(
-            offset <= self.text.len(),
-            "part must be a subslice of the line"
-        );
-        Span::new(self.start + offset, self.start + offset + part.len())
-    }
-
-    /// The span of the trimmed line.
-    pub fn span(&self) -> Span {
-        self.span_of(self.text.trim())
-    }
-}
-
-/// The lines of `source`, each without its `\n` or `\r\n`.
-pub(crate) fn lines(source: &str) -> Vec<Line<'_>> {
-    let mut out = Vec::new();
-    let mut start = 0;
-    for raw in source.split_inclusive('\n') {
-        let text = raw.strip_suffix('\n').unwrap_or(raw);
-        let text = text.strip_suffix('\r').unwrap_or(text);
-        out.push(Line { text, start });
-        start += raw.len();
-    }
-    out
-}
-
-/// Whitespace-separated words of a subslice of a line, with their spans.
-pub(crate) fn words<'a>(line: &Line<'a>, part: &'a str) -> Vec<(&'a str, Span)> {
-    part.split_whitespace()
-        .map(|w| (w, line.span_of(w)))
-        .collect()
-}
-
-/// Shorthand for a diagnostic.
-pub(crate) fn diag(
-    source: &str,
-    file_name: &str,
-    span: Span,
-    message: impl Into<String>,
-) -> Diagnostic {
-    Diagnostic::new(source, file_name, span, message)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -434,29 +269,5 @@ mod tests {
         assert_eq!(Format::from_path(Path::new("x.fz")), Some(Format::Fz));
         assert_eq!(Format::from_path(Path::new("x.txt")), None);
         assert_eq!(Format::from_path(Path::new("noext")), None);
-    }
-
-    #[test]
-    fn numbers_parse_and_print_back() {
-        for text in ["1", "-2.5", "1e-3", "inf", "-inf", "Inf", "+3"] {
-            let v = parse_number(text).unwrap();
-            assert_eq!(parse_number(&number(v)), Some(v));
-        }
-        assert!(parse_number("nan").unwrap().is_nan());
-        assert!(parse_number("1.2.3").is_none());
-        assert!(parse_number("").is_none());
-    }
-
-    #[test]
-    fn lines_keep_offsets() {
-        let source = "ab\r\ncd\n\nef";
-        let ls = lines(source);
-        assert_eq!(ls.len(), 4);
-        assert_eq!(ls[1].text, "cd");
-        assert_eq!(ls[1].start, 4);
-        assert_eq!(&source[ls[3].start..], "ef");
-        let w = words(&ls[1], ls[1].text);
-        assert_eq!(w[0].1, Span::new(4, 6));
-        assert!(w[0].1.same_range(&Span::new(4, 6)));
     }
 }

@@ -1,5 +1,15 @@
-use super::*;
+//! Unit tests of the `.fcl` reader and writer.
+
+use fuzzy_core::{
+    Activation, Defuzzifier, Integration, NoFire, OutputSet, SNorm, SamplePoints, Shape, System,
+    TNorm,
+};
 use fuzzy_core::{Antecedent, Hedge, InputId, OutputId, RuleBlock, TermId};
+
+use crate::diagnostics::Diagnostic;
+use crate::formats::fll::{self, GENERAL};
+
+use super::{read, write, write_closest};
 
 /// `system` with its rule blocks edited.
 fn with_blocks(system: &System, edit: impl Fn(&mut RuleBlock)) -> System {

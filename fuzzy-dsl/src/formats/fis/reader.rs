@@ -1,0 +1,759 @@
+//! Reading a `.fis` file into a system: the `[System]` settings, the variables and their
+//! membership functions (type-1 and type-2), and the rules.
+
+use std::cell::RefCell;
+
+use fuzzy_core::formula::Var;
+use fuzzy_core::Formula;
+use fuzzy_core::{
+    Activation, Antecedent, Consequent, Defuzzifier, Hedge, Input, InputId, Integration, Interval,
+    IntervalMf, Linear, Mf, NoFire, Output, OutputId, OutputMethod, OutputSet, Rule, RuleBlock,
+    SNorm, SamplePoints, System, SystemType, TNorm, TermId, TypeReducer,
+};
+
+use crate::ast::Span;
+use crate::diagnostics::{did_you_mean, Diagnostic};
+use crate::formats::common::{diag, parse_number, Line};
+use crate::formula::parse_formula;
+
+use super::ini::{Entry, Ini, MfSpec, Section};
+use super::names::{
+    defuzzifier_of, matlab_mf, reducer_of, snorm_of, tnorm_of, MF_NAMES, SNORM_NAMES, TNORM_NAMES,
+};
+use super::rule_index::decode_index;
+use super::{MATLAB_DEFAULT_LAG, MATLAB_RESOLUTION};
+
+pub(super) fn read_diagnosed(
+    source: &str,
+    file_name: &str,
+) -> Result<(System, Vec<Diagnostic>), Diagnostic> {
+    let ini = Ini::parse(source, file_name)?;
+    let reader = Reader {
+        ini: &ini,
+        source,
+        file_name,
+        warnings: RefCell::new(Vec::new()),
+    };
+    let system = reader.read()?;
+    Ok((system, reader.warnings.into_inner()))
+}
+
+struct Reader<'r, 'a> {
+    ini: &'r Ini<'a>,
+    source: &'a str,
+    file_name: &'a str,
+    /// Warnings so far (renamed duplicate terms).
+    warnings: RefCell<Vec<Diagnostic>>,
+}
+
+/// The system-wide settings of `[System]`.
+struct Settings {
+    kind: Kind,
+    and: TNorm,
+    or: SNorm,
+    implication: TNorm,
+    aggregation: SNorm,
+    defuzzifier: Defuzzifier,
+    reducer: TypeReducer,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Mamdani,
+    Sugeno,
+    /// fuzzylite's mixed systems: each output by its terms.
+    Hybrid,
+}
+
+impl<'a> Reader<'_, 'a> {
+    pub(super) fn err(&self, span: Span, message: impl Into<String>) -> Diagnostic {
+        diag(self.source, self.file_name, span, message)
+    }
+
+    fn read(&self) -> Result<System, Diagnostic> {
+        let ini = self.ini;
+        let system_section = ini
+            .section("System")
+            .ok_or_else(|| self.err(Span::new(0, 0), "expected a [System] section"))?;
+        let name = match system_section.get("Name") {
+            Some(e) => ini.string(e)?,
+            None => "Untitled",
+        };
+        let type_entry = ini.require(system_section, "Type")?;
+        let type_name = ini.string(type_entry)?;
+        let (kind, type2) = match type_name {
+            "mamdani" => (Kind::Mamdani, false),
+            "sugeno" => (Kind::Sugeno, false),
+            "hybrid" | "tsukamoto" => (Kind::Hybrid, false),
+            "mamdanitype2" => (Kind::Mamdani, true),
+            "sugenotype2" => (Kind::Sugeno, true),
+            other => {
+                return Err(self
+                    .err(
+                        type_entry.value_span(),
+                        format!("unknown system type '{other}'"),
+                    )
+                    .with_hint_opt(did_you_mean(
+                        other,
+                        ["mamdani", "sugeno", "mamdanitype2", "sugenotype2"],
+                    )))
+            }
+        };
+        let settings = Settings {
+            kind,
+            and: self.norm(system_section, "AndMethod", "min", tnorm_of, &TNORM_NAMES)?,
+            or: self.norm(system_section, "OrMethod", "max", snorm_of, &SNORM_NAMES)?,
+            implication: self.norm(system_section, "ImpMethod", "min", tnorm_of, &TNORM_NAMES)?,
+            aggregation: self.norm(system_section, "AggMethod", "max", snorm_of, &SNORM_NAMES)?,
+            defuzzifier: self.norm(
+                system_section,
+                "DefuzzMethod",
+                if kind == Kind::Sugeno {
+                    "wtaver"
+                } else {
+                    "centroid"
+                },
+                defuzzifier_of,
+                &[
+                    "centroid", "bisector", "mom", "som", "lom", "wtaver", "wtsum",
+                ],
+            )?,
+            reducer: match system_section.get("TypeReductionMethod") {
+                None => TypeReducer::KarnikMendel,
+                Some(e) => {
+                    let text = ini.string(e)?;
+                    reducer_of(text).ok_or_else(|| {
+                        self.err(
+                            e.value_span(),
+                            format!("unknown type-reduction method '{text}'"),
+                        )
+                        .with_hint_opt(did_you_mean(text, ["karnikmendel", "ekm", "iasc", "eiasc"]))
+                    })?
+                }
+            },
+        };
+        let n_inputs = ini.count(ini.require(system_section, "NumInputs")?)?;
+        let n_outputs = ini.count(ini.require(system_section, "NumOutputs")?)?;
+        let mut system = System::new(
+            name,
+            if type2 {
+                SystemType::Interval2
+            } else {
+                SystemType::Type1
+            },
+        );
+        for idx in 1..=n_inputs {
+            let section = self.variable_section("Input", idx)?;
+            let (name, range, mfs) = self.variable(section)?;
+            let mut input = Input::new(name, range.0, range.1);
+            let specs: Vec<MfSpec<'_>> = mfs.iter().map(|e| ini.mf(e)).collect::<Result<_, _>>()?;
+            let names = self.unique_names("input", name, &specs);
+            for (spec, term_name) in specs.iter().zip(names) {
+                let mf = self.input_mf(spec, type2)?;
+                input = input.with_term(term_name, mf);
+            }
+            system
+                .add_input(input)
+                .map_err(|e| self.err(section.header.span(), format!("input {idx}: {e}")))?;
+        }
+        // Formulas read `x` (the degree, as in fuzzylite), the inputs and every output.
+        let input_names: Vec<String> = system
+            .inputs()
+            .iter()
+            .map(|i| i.name().to_owned())
+            .collect();
+        let mut vars: Vec<(&str, Var)> = vec![("x", Var::Degree)];
+        for (i, input) in input_names.iter().enumerate() {
+            vars.push((input.as_str(), Var::Input(i)));
+        }
+        for idx in 1..=n_outputs {
+            let section = self.variable_section("Output", idx)?;
+            vars.push((
+                ini.string(ini.require(section, "Name")?)?,
+                Var::Output(idx - 1),
+            ));
+        }
+        for idx in 1..=n_outputs {
+            let section = self.variable_section("Output", idx)?;
+            let output = self.output(section, &settings, n_inputs, type2, &vars)?;
+            system
+                .add_output(output)
+                .map_err(|e| self.err(section.header.span(), format!("output {idx}: {e}")))?;
+        }
+        let block = self.rules(&system, &settings)?;
+        let first_rule = ini
+            .section("Rules")
+            .and_then(|s| s.raw.first())
+            .map_or(ini.end(), |l| l.span());
+        system
+            .add_block(block)
+            .map_err(|e| self.err(first_rule, e.to_string()))?;
+        Ok(system)
+    }
+
+    fn norm<T>(
+        &self,
+        section: &Section<'_>,
+        key: &str,
+        default: &str,
+        of: impl Fn(&str) -> Option<T>,
+        names: &[&str],
+    ) -> Result<T, Diagnostic> {
+        let (name, span) = match section.get(key) {
+            Some(e) => (self.ini.string(e)?, e.value_span()),
+            None => (default, section.header.span()),
+        };
+        of(name).ok_or_else(|| {
+            self.err(span, format!("unknown {key} '{name}'"))
+                .with_hint_opt(did_you_mean(name, names.iter().copied()))
+        })
+    }
+
+    fn variable_section(&self, kind: &str, idx: usize) -> Result<&Section<'a>, Diagnostic> {
+        let name = format!("{kind}{idx}");
+        self.ini.section(&name).ok_or_else(|| {
+            self.err(
+                self.ini.end(),
+                format!("missing section [{name}] (Num{kind}s says there are at least {idx})"),
+            )
+        })
+    }
+
+    /// Name, range and MF entries (in order, checked against `NumMFs`).
+    #[allow(clippy::type_complexity)]
+    fn variable(
+        &self,
+        section: &Section<'a>,
+    ) -> Result<(&'a str, (f64, f64), Vec<Entry<'a>>), Diagnostic> {
+        let ini = self.ini;
+        let name = ini.string(ini.require(section, "Name")?)?;
+        let range = ini.range(ini.require(section, "Range")?)?;
+        let n_mfs_entry = ini.require(section, "NumMFs")?;
+        let n_mfs = ini.count(n_mfs_entry)?;
+        let mut mfs = Vec::new();
+        for k in 1..=n_mfs {
+            let key = format!("MF{k}");
+            let entry = section.get(&key).ok_or_else(|| {
+                self.err(
+                    n_mfs_entry.value_span(),
+                    format!("NumMFs is {n_mfs} but there is no {key}"),
+                )
+            })?;
+            mfs.push(*entry);
+        }
+        Ok((name, range, mfs))
+    }
+
+    fn input_mf(&self, spec: &MfSpec<'_>, type2: bool) -> Result<IntervalMf, Diagnostic> {
+        let mf = self.type1_mf(spec)?;
+        if type2 {
+            self.type2_lower(spec, mf)
+        } else {
+            if !spec.tail.is_empty() {
+                return Err(self.err(
+                    spec.line.span_of(spec.tail),
+                    "unexpected text after the parameters",
+                ));
+            }
+            Ok(IntervalMf::from_type1(mf))
+        }
+    }
+
+    fn type1_mf(&self, spec: &MfSpec<'_>) -> Result<Mf, Diagnostic> {
+        if spec.kind == "function" {
+            return Err(self.err(
+                spec.kind_span,
+                format!("term '{}': function terms (formulas) are not supported: the engine has no formula terms", spec.name),
+            ));
+        }
+        if spec.kind == "linear" {
+            return Err(self.err(
+                spec.kind_span,
+                format!(
+                    "term '{}': linear terms belong to Sugeno outputs",
+                    spec.name
+                ),
+            ));
+        }
+        let (params, _) = self.ini.array(&spec.line, spec.params_text)?;
+        matlab_mf(spec.kind, &params).map_err(|message| {
+            let span = if message.starts_with("unknown") {
+                spec.kind_span
+            } else {
+                spec.params_span
+            };
+            self.err(span, format!("term '{}': {message}", spec.name))
+                .with_hint_opt(did_you_mean(spec.kind, MF_NAMES))
+        })
+    }
+
+    /// MATLAB type-2: `,SCALE,[LAG]` after the upper parameters.
+    fn type2_lower(&self, spec: &MfSpec<'_>, upper: Mf) -> Result<IntervalMf, Diagnostic> {
+        let mut scale = 1.0;
+        let mut lag = [MATLAB_DEFAULT_LAG; 2];
+        let tail = spec.tail;
+        if !tail.is_empty() {
+            let rest = tail
+                .strip_prefix(',')
+                .ok_or_else(|| {
+                    self.err(
+                        spec.line.span_of(tail),
+                        "expected ',LOWERSCALE,[LOWERLAG]' after the parameters",
+                    )
+                })?
+                .trim();
+            // SCALE,[LAG] or, bracketed lag first, [LAG],SCALE (the order is not
+            // documented; a bracketed item is always the lag).
+            let (first, second) = match rest.split_once(',').filter(|_| !rest.starts_with('[')) {
+                Some((s, l)) => (s.trim(), Some(l.trim())),
+                None => match rest.find(']') {
+                    Some(close) if rest.starts_with('[') => {
+                        let after = rest[close + 1..].trim().strip_prefix(',').map(str::trim);
+                        (&rest[..=close], after)
+                    }
+                    _ => (rest, None),
+                },
+            };
+            let (scale_text, lag_text) = if first.starts_with('[') {
+                (second.unwrap_or("1"), Some(first))
+            } else {
+                (first, second)
+            };
+            scale = parse_number(scale_text).ok_or_else(|| {
+                self.err(
+                    spec.line.span_of(scale_text),
+                    "expected the lower scale, a number in (0, 1]",
+                )
+            })?;
+            if let Some(lag_text) = lag_text {
+                lag = if lag_text.starts_with('[') {
+                    let (values, span) = self.ini.array(&spec.line, lag_text)?;
+                    match values[..] {
+                        [l] => [l, l],
+                        [l, r] => [l, r],
+                        _ => return Err(self.err(span, "expected the lower lag as 'L' or '[L R]'")),
+                    }
+                } else {
+                    let l = parse_number(lag_text).ok_or_else(|| {
+                        self.err(
+                            spec.line.span_of(lag_text),
+                            "expected the lower lag, a number in [0, 1)",
+                        )
+                    })?;
+                    [l, l]
+                };
+            }
+        }
+        if !(scale > 0.0 && scale <= 1.0) {
+            return Err(self.err(
+                spec.line.span_of(spec.tail),
+                format!("term '{}': lower scale {scale} outside (0, 1]", spec.name),
+            ));
+        }
+        let height = scale * upper.height();
+        IntervalMf::scaled(upper, height, lag).map_err(|e| {
+            self.err(
+                spec.line.span_of(spec.tail),
+                format!("term '{}': {e}", spec.name),
+            )
+        })
+    }
+
+    fn output(
+        &self,
+        section: &Section<'a>,
+        settings: &Settings,
+        n_inputs: usize,
+        type2: bool,
+        vars: &[(&str, Var)],
+    ) -> Result<Output, Diagnostic> {
+        let (name, (min, max), mfs) = self.variable(section)?;
+        let specs: Vec<MfSpec<'_>> = mfs
+            .iter()
+            .map(|e| self.ini.mf(e))
+            .collect::<Result<_, _>>()?;
+        let crisp = specs
+            .iter()
+            .filter(|s| matches!(s.kind, "constant" | "linear" | "function"))
+            .count();
+        let is_sugeno = match settings.kind {
+            Kind::Sugeno => true,
+            Kind::Mamdani => false,
+            Kind::Hybrid => crisp > 0 && crisp == specs.len(),
+        };
+        if settings.kind == Kind::Sugeno && crisp != specs.len() {
+            let bad = specs
+                .iter()
+                .find(|s| !matches!(s.kind, "constant" | "linear" | "function"))
+                .expect("counted above");
+            return Err(self.err(
+                bad.kind_span,
+                format!("Sugeno output '{name}' needs constant, linear or function terms"),
+            ));
+        }
+        let mut output = if is_sugeno {
+            let mut o = Output::sugeno(name, min, max);
+            if settings.defuzzifier == Defuzzifier::WeightedSum {
+                o.defuzzifier = Defuzzifier::WeightedSum;
+            }
+            o
+        } else {
+            let mut o = Output::new(name, min, max);
+            o.defuzzifier = settings.defuzzifier;
+            if settings.defuzzifier.is_weighted() {
+                // Tsukamoto (fuzzylite): each rule separately, as its weighted defuzzifiers do.
+                o.aggregation = None;
+            } else {
+                o.aggregation = Some(settings.aggregation);
+            }
+            o
+        };
+        output.integration = Integration::Sampled {
+            resolution: MATLAB_RESOLUTION,
+            points: SamplePoints::Endpoints,
+        };
+        output.no_fire = NoFire::MidRange;
+        output.reducer = settings.reducer;
+        let names = self.unique_names("output", name, &specs);
+        for (spec, term_name) in specs.iter().zip(names) {
+            let set = match spec.kind {
+                "function" if is_sugeno => {
+                    // `[formula]`: the text between the brackets.
+                    let inner = spec
+                        .params_text
+                        .strip_prefix('[')
+                        .and_then(|t| t.strip_suffix(']'))
+                        .unwrap_or(spec.params_text);
+                    let offset =
+                        spec.params_text.len() - spec.params_text.trim_start_matches('[').len();
+                    let text = inner;
+                    let span = Span::new(
+                        spec.params_span.start + offset,
+                        spec.params_span.start + offset + inner.len(),
+                    );
+                    let expr = parse_formula(text, vars).map_err(|e| {
+                        let at = Span::new(span.start + e.range.start, span.start + e.range.end);
+                        self.err(at, format!("term '{}': {}", spec.name, e.message))
+                            .with_hint_opt(e.hint)
+                    })?;
+                    OutputSet::Formula(
+                        Formula::new(expr)
+                            .map_err(|e| self.err(span, format!("term '{}': {e}", spec.name)))?,
+                    )
+                }
+                "constant" if is_sugeno => {
+                    let (params, span) = self.ini.array(&spec.line, spec.params_text)?;
+                    let [value] = params[..] else {
+                        return Err(self.err(
+                            span,
+                            format!("term '{}': constant takes one value", spec.name),
+                        ));
+                    };
+                    OutputSet::Constant(Interval::point(value))
+                }
+                "linear" => {
+                    let (params, span) = self.ini.array(&spec.line, spec.params_text)?;
+                    if params.len() != n_inputs + 1 {
+                        return Err(self.err(
+                            span,
+                            format!(
+                                "term '{}': linear takes {} coefficients (one per input) and a constant, found {} numbers",
+                                spec.name,
+                                n_inputs,
+                                params.len()
+                            ),
+                        ));
+                    }
+                    OutputSet::Linear(Linear {
+                        coefficients: params[..n_inputs].to_vec(),
+                        constant: params[n_inputs],
+                    })
+                }
+                _ => {
+                    let mf = self.type1_mf(spec)?;
+                    if type2 {
+                        OutputSet::Set(self.type2_lower(spec, mf)?)
+                    } else {
+                        if !spec.tail.is_empty() {
+                            return Err(self.err(
+                                spec.line.span_of(spec.tail),
+                                "unexpected text after the parameters",
+                            ));
+                        }
+                        OutputSet::Set(IntervalMf::from_type1(mf))
+                    }
+                }
+            };
+            output = output.with_term(term_name, set);
+        }
+        Ok(output)
+    }
+
+    /// The names of a variable's terms, with later duplicates renamed `NAME_2`, `NAME_3`,
+    /// ... (each with a warning).
+    fn unique_names(&self, kind: &str, variable: &str, specs: &[MfSpec<'_>]) -> Vec<String> {
+        let mut names: Vec<String> = Vec::with_capacity(specs.len());
+        for spec in specs {
+            let mut name = spec.name.to_owned();
+            if names.contains(&name) {
+                let mut k = 2;
+                while names.contains(&format!("{}_{k}", spec.name))
+                    || specs.iter().any(|s| s.name == format!("{}_{k}", spec.name))
+                {
+                    k += 1;
+                }
+                name = format!("{}_{k}", spec.name);
+                let first = specs
+                    .iter()
+                    .find(|s| s.name == spec.name)
+                    .expect("a duplicate has a first");
+                self.warnings.borrow_mut().push(
+                    self.err(
+                        spec.name_span,
+                        format!(
+                            "{kind} '{variable}': duplicate term name '{}' renamed '{name}' (rules refer to terms by index)",
+                            spec.name
+                        ),
+                    )
+                    .with_label(first.name_span, "the first term of that name"),
+                );
+            }
+            names.push(name);
+        }
+        names
+    }
+
+    fn rules(&self, system: &System, settings: &Settings) -> Result<RuleBlock, Diagnostic> {
+        let mut block = RuleBlock {
+            name: String::new(),
+            and: settings.and,
+            or: settings.or,
+            implication: settings.implication,
+            activation: Activation::General,
+            rules: Vec::new(),
+        };
+        let Some(section) = self.ini.section("Rules") else {
+            return Ok(block);
+        };
+        let n_inputs = system.inputs().len();
+        let n_outputs = system.outputs().len();
+        for line in &section.raw {
+            let text = line.text.trim();
+            let Some(rule) = self.rule(system, line, text, n_inputs, n_outputs)? else {
+                continue;
+            };
+            block.rules.push(rule);
+        }
+        Ok(block)
+    }
+
+    /// One rule line; `None` for a rule that concludes nothing.
+    fn rule(
+        &self,
+        system: &System,
+        line: &Line<'_>,
+        text: &str,
+        n_inputs: usize,
+        n_outputs: usize,
+    ) -> Result<Option<Rule>, Diagnostic> {
+        let expected = "expected a rule 'INPUTS, OUTPUTS (WEIGHT) : CONNECTION'";
+        let open = text
+            .find('(')
+            .ok_or_else(|| self.err(line.span_of(text), expected))?;
+        let close = text[open..].find(')').map(|c| open + c).ok_or_else(|| {
+            self.err(line.span_of(&text[open..]), "expected ')' after the weight")
+        })?;
+        let colon = text[close..].find(':').map(|c| close + c).ok_or_else(|| {
+            self.err(
+                line.span_of(&text[close..]),
+                "expected ': CONNECTION' after the weight",
+            )
+        })?;
+        let indices = &text[..open];
+        let (antecedent_text, consequent_text) = match indices.find(',') {
+            Some(comma) => (&indices[..comma], &indices[comma + 1..]),
+            None => {
+                // MATLAB also accepts the indices without a comma.
+                let mut split = 0;
+                let mut count = 0;
+                for (idx, c) in indices.char_indices() {
+                    if !c.is_whitespace()
+                        && (idx == 0 || indices[..idx].ends_with(char::is_whitespace))
+                    {
+                        if count == n_inputs {
+                            split = idx;
+                            break;
+                        }
+                        count += 1;
+                    }
+                }
+                if split == 0 {
+                    return Err(self.err(line.span_of(indices.trim()), expected));
+                }
+                (&indices[..split], &indices[split..])
+            }
+        };
+        let numbers = |part: &str| -> Result<Vec<(f64, Span)>, Diagnostic> {
+            part.split_whitespace()
+                .map(|w| {
+                    parse_number(w)
+                        .map(|v| (v, line.span_of(w)))
+                        .ok_or_else(|| {
+                            self.err(
+                                line.span_of(w),
+                                format!("expected a term index, found '{w}'"),
+                            )
+                        })
+                })
+                .collect()
+        };
+        let antecedents = numbers(antecedent_text)?;
+        let consequents = numbers(consequent_text)?;
+        if antecedents.len() != n_inputs {
+            let span = if antecedent_text.trim().is_empty() {
+                line.span()
+            } else {
+                line.span_of(antecedent_text.trim())
+            };
+            return Err(self.err(
+                span,
+                format!(
+                    "expected {n_inputs} input indices, found {}",
+                    antecedents.len()
+                ),
+            ));
+        }
+        if consequents.len() != n_outputs {
+            let span = if consequent_text.trim().is_empty() {
+                line.span()
+            } else {
+                line.span_of(consequent_text.trim())
+            };
+            return Err(self.err(
+                span,
+                format!(
+                    "expected {n_outputs} output indices, found {}",
+                    consequents.len()
+                ),
+            ));
+        }
+        let weight_text = text[open + 1..close].trim();
+        let weight = parse_number(weight_text).ok_or_else(|| {
+            self.err(
+                line.span_of(&text[open..=close]),
+                "expected a weight in parentheses",
+            )
+        })?;
+        if !(0.0..=1.0).contains(&weight) {
+            return Err(self.err(
+                line.span_of(weight_text),
+                format!("weight {weight} outside [0, 1]"),
+            ));
+        }
+        let connection_text = text[colon + 1..].trim();
+        let connection_span = if connection_text.is_empty() {
+            line.span_of(&text[colon..=colon])
+        } else {
+            line.span_of(connection_text)
+        };
+        let is_or = match parse_number(connection_text) {
+            Some(1.0) => false,
+            Some(2.0) => true,
+            _ => return Err(self.err(connection_span, "expected the connection 1 (and) or 2 (or)")),
+        };
+        let mut leaves = Vec::new();
+        for (input_idx, &(code, span)) in antecedents.iter().enumerate() {
+            let (term, hedges) = decode_index(code).map_err(|m| self.err(span, m))?;
+            if term == 0 && !hedges.contains(&Hedge::Any) {
+                if !hedges.is_empty() {
+                    return Err(self.err(span, "a hedge needs a term (index 0 means don't care)"));
+                }
+                continue;
+            }
+            let variable = &system.inputs()[input_idx];
+            let term = if hedges.contains(&Hedge::Any) {
+                term.max(1)
+            } else {
+                term
+            };
+            if term > variable.terms().len() {
+                return Err(self.err(
+                    span,
+                    format!(
+                        "input '{}' has {} terms, no term {term}",
+                        variable.name(),
+                        variable.terms().len()
+                    ),
+                ));
+            }
+            leaves.push(Antecedent::is_hedged(
+                InputId(input_idx),
+                TermId(term - 1),
+                hedges,
+            ));
+        }
+        let antecedent = match leaves
+            .into_iter()
+            .reduce(|a, b| if is_or { a.or(b) } else { a.and(b) })
+        {
+            Some(a) => a,
+            None => {
+                // No antecedent: MATLAB fires such a rule fully with AND and not at all with OR.
+                if system.inputs().is_empty() || system.inputs()[0].terms().is_empty() {
+                    return Err(self.err(
+                        line.span(),
+                        "a rule without conditions needs an input with a term",
+                    ));
+                }
+                let hedges = if is_or {
+                    vec![Hedge::Not, Hedge::Any]
+                } else {
+                    vec![Hedge::Any]
+                };
+                Antecedent::is_hedged(InputId(0), TermId(0), hedges)
+            }
+        };
+        let mut conclusions = Vec::new();
+        let mut carried: Vec<Hedge> = Vec::new();
+        for (output_idx, &(code, span)) in consequents.iter().enumerate() {
+            let (term, hedges) = decode_index(code).map_err(|m| self.err(span, m))?;
+            if term == 0 {
+                continue;
+            }
+            let variable = &system.outputs()[output_idx];
+            if term > variable.terms().len() {
+                return Err(self.err(
+                    span,
+                    format!(
+                        "output '{}' has {} terms, no term {term}",
+                        variable.name(),
+                        variable.terms().len()
+                    ),
+                ));
+            }
+            // fuzzylite's encoded hedges (`1.2` is `very`): on a Mamdani output they hedge
+            // the set (MATLAB's negative index is `not`); on the others the activation
+            // degree, carried over to the later conclusions as fuzzylite's
+            // `Consequent::modify` does (see the `.fll` reader).
+            let mut hedges = hedges;
+            let own = hedges.clone();
+            if variable.method() != Ok(OutputMethod::Mamdani) {
+                hedges.extend_from_slice(&carried);
+            }
+            carried.splice(0..0, own);
+            conclusions.push(Consequent {
+                output: OutputId(output_idx),
+                term: TermId(term - 1),
+                hedges,
+            });
+        }
+        if conclusions.is_empty() {
+            return Ok(None);
+        }
+        Ok(Some(Rule {
+            antecedent,
+            consequents: conclusions,
+            weight,
+        }))
+    }
+}
