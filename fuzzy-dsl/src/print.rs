@@ -519,32 +519,8 @@ rules {
 
     // ------------------------------------------------------------ generated trees
 
-    const RESERVED: &[&str] = &[
-        "let",
-        "system",
-        "input",
-        "output",
-        "rules",
-        "table",
-        "if",
-        "then",
-        "is",
-        "and",
-        "or",
-        "with",
-        "lower",
-        "height",
-        "blur",
-        "lag",
-        "in",
-        "not",
-        "very",
-        "somewhat",
-        "extremely",
-        "seldom",
-        "any",
-        "nan",
-        "inf",
+    /// Setting keys, which generated names avoid besides the keywords.
+    const SETTING_KEYS: &[&str] = &[
         "defuzzify",
         "default",
         "lock_range",
@@ -556,7 +532,10 @@ rules {
 
     fn ident() -> impl Strategy<Value = Ident> {
         "[A-Za-z_][A-Za-z0-9_]{0,5}"
-            .prop_filter("not a keyword", |name| !RESERVED.contains(&name.as_str()))
+            .prop_filter("not a keyword", |name| {
+                !crate::raise::KEYWORDS.contains(&name.as_str())
+                    && !SETTING_KEYS.contains(&name.as_str())
+            })
             .prop_map(Ident::new)
     }
 

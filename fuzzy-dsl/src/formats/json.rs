@@ -1,10 +1,12 @@
 //! JSON: `serde_json` of [`System`], both ways.
 
-use super::ExportError;
+use fuzzy_core::System;
+
 use crate::ast::Span;
 use crate::diagnostics::Diagnostic;
 use crate::Error;
-use fuzzy_core::System;
+
+use super::ExportError;
 
 /// Reads a system from JSON and validates it ([`System::validate`]).
 ///

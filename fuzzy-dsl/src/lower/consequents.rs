@@ -2,8 +2,7 @@
 //! inputs, type-1 and interval.
 
 use fuzzy_core::formula::Var;
-use fuzzy_core::Formula;
-use fuzzy_core::{IntervalLinear, Linear, OutputSet, SystemType};
+use fuzzy_core::{Formula, IntervalLinear, Linear, OutputSet, SystemType};
 
 use crate::ast::{BinOp, Expr, Span};
 use crate::diagnostics::did_you_mean;

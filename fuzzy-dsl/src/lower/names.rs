@@ -7,6 +7,7 @@ use fuzzy_core::{
 };
 
 use crate::ast::CmpOp;
+use crate::formats::common::{canonical, Names};
 
 /// Accepted words for each setting: the first of each group is the canonical name shown
 /// in messages, the others are aliases (MATLAB's and fuzzylite's names).
@@ -316,25 +317,9 @@ pub(super) fn shape_names() -> Vec<&'static str> {
     names
 }
 
-pub(super) fn all_aliases<'a, T>(
-    table: &'a [(&'a [&'static str], T)],
-) -> impl Iterator<Item = &'static str> + 'a {
-    table.iter().flat_map(|(names, _)| names.iter().copied())
-}
-
-pub(super) fn canonical<T>(table: &[(&[&'static str], T)]) -> String {
-    table
-        .iter()
-        .map(|(names, _)| names[0])
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-pub(super) fn lookup<T: Copy>(table: &[(&[&str], T)], word: &str) -> Option<T> {
-    table
-        .iter()
-        .find(|(names, _)| names.contains(&word))
-        .map(|(_, value)| *value)
+/// The canonical names of a table, for messages.
+pub(super) fn listed<T>(table: &Names<T>) -> String {
+    canonical(table).collect::<Vec<_>>().join(", ")
 }
 
 /// The engine's comparison for a comparison operator of the language.

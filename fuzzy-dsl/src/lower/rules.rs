@@ -7,8 +7,9 @@ use fuzzy_core::{Activation, Consequent, Hedge, InputId, OutputId, RuleBlock, Sy
 
 use crate::ast::{self, Ident, Span, VarBlock};
 use crate::diagnostics::did_you_mean;
+use crate::formats::common::lookup;
 
-use super::names::{lookup, HEDGES};
+use super::names::HEDGES;
 use super::settings::SystemSettings;
 use super::{plural, Lowerer};
 
@@ -259,71 +260,11 @@ struct Resolver<'a> {
 
 impl Resolver<'_> {
     fn input(&self, lowerer: &mut Lowerer<'_>, name: &Ident) -> Option<InputId> {
-        if let Some(idx) = self
-            .inputs
-            .iter()
-            .position(|block| block.name.name == name.name)
-        {
-            return Some(InputId(idx));
-        }
-        if let Some(block) = self
-            .outputs
-            .iter()
-            .find(|block| block.name.name == name.name)
-        {
-            let diagnostic = lowerer
-                .diag(
-                    name.span,
-                    format!("'{}' is an output, not an input", name.name),
-                )
-                .with_label(block.name.span, "defined here")
-                .with_hint("conditions test inputs; conclusions set outputs");
-            lowerer.push(diagnostic);
-            return None;
-        }
-        let hint = did_you_mean(
-            &name.name,
-            self.inputs.iter().map(|block| block.name.name.as_str()),
-        );
-        let diagnostic = lowerer
-            .diag(name.span, format!("unknown input '{}'", name.name))
-            .with_hint_opt(hint);
-        lowerer.push(diagnostic);
-        None
+        variable_of(lowerer, name, self.inputs, self.outputs, "input", "output").map(InputId)
     }
 
     fn output(&self, lowerer: &mut Lowerer<'_>, name: &Ident) -> Option<OutputId> {
-        if let Some(idx) = self
-            .outputs
-            .iter()
-            .position(|block| block.name.name == name.name)
-        {
-            return Some(OutputId(idx));
-        }
-        if let Some(block) = self
-            .inputs
-            .iter()
-            .find(|block| block.name.name == name.name)
-        {
-            let diagnostic = lowerer
-                .diag(
-                    name.span,
-                    format!("'{}' is an input, not an output", name.name),
-                )
-                .with_label(block.name.span, "defined here")
-                .with_hint("conditions test inputs; conclusions set outputs");
-            lowerer.push(diagnostic);
-            return None;
-        }
-        let hint = did_you_mean(
-            &name.name,
-            self.outputs.iter().map(|block| block.name.name.as_str()),
-        );
-        let diagnostic = lowerer
-            .diag(name.span, format!("unknown output '{}'", name.name))
-            .with_hint_opt(hint);
-        lowerer.push(diagnostic);
-        None
+        variable_of(lowerer, name, self.outputs, self.inputs, "output", "input").map(OutputId)
     }
 
     fn input_term(
@@ -343,6 +284,41 @@ impl Resolver<'_> {
     ) -> Option<TermId> {
         term_of(lowerer, self.outputs[output.0], "output", name)
     }
+}
+
+/// The index of the `kind` variable `name` among `blocks`; else a diagnostic, naming the
+/// variable of the `other_kind` (`others`) if it is one.
+fn variable_of(
+    lowerer: &mut Lowerer<'_>,
+    name: &Ident,
+    blocks: &[&VarBlock],
+    others: &[&VarBlock],
+    kind: &str,
+    other_kind: &str,
+) -> Option<usize> {
+    if let Some(idx) = blocks.iter().position(|block| block.name.name == name.name) {
+        return Some(idx);
+    }
+    if let Some(block) = others.iter().find(|block| block.name.name == name.name) {
+        let diagnostic = lowerer
+            .diag(
+                name.span,
+                format!("'{}' is an {other_kind}, not an {kind}", name.name),
+            )
+            .with_label(block.name.span, "defined here")
+            .with_hint("conditions test inputs; conclusions set outputs");
+        lowerer.push(diagnostic);
+        return None;
+    }
+    let hint = did_you_mean(
+        &name.name,
+        blocks.iter().map(|block| block.name.name.as_str()),
+    );
+    let diagnostic = lowerer
+        .diag(name.span, format!("unknown {kind} '{}'", name.name))
+        .with_hint_opt(hint);
+    lowerer.push(diagnostic);
+    None
 }
 
 fn term_of(

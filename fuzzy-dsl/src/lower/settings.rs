@@ -10,10 +10,11 @@ use fuzzy_core::{
 
 use crate::ast::{self, ArgValue, Expr, Ident, Setting, Span, Value};
 use crate::diagnostics::did_you_mean;
+use crate::formats::common::{all_names, lookup, Names};
 
 use super::names::{
-    all_aliases, canonical, comparison, lookup, BOOLS, DEFUZZIFIERS, NAN_INPUT, OUT_OF_RANGE,
-    REDUCERS, SNORMS, TNORMS, TYPES,
+    comparison, listed, BOOLS, DEFUZZIFIERS, NAN_INPUT, OUT_OF_RANGE, REDUCERS, SNORMS, TNORMS,
+    TYPES,
 };
 use super::{plural, Lowerer, Spanned};
 
@@ -63,7 +64,7 @@ impl Lowerer<'_> {
         &mut self,
         value: &Value,
         key: &str,
-        table: &[(&[&'static str], T)],
+        table: &Names<T>,
     ) -> Option<T> {
         self.word_or(value, key, table, &[])
     }
@@ -74,10 +75,10 @@ impl Lowerer<'_> {
         &mut self,
         value: &Value,
         key: &str,
-        table: &[(&[&'static str], T)],
+        table: &Names<T>,
         others: &[&str],
     ) -> Option<T> {
-        let mut expected = canonical(table);
+        let mut expected = listed(table);
         for other in others {
             expected.push_str(", ");
             expected.push_str(other);
@@ -108,7 +109,7 @@ impl Lowerer<'_> {
         if let Some(value) = lookup(table, word) {
             return Some(value);
         }
-        let hint = did_you_mean(word, all_aliases(table));
+        let hint = did_you_mean(word, all_names(table));
         let diagnostic = self
             .diag(
                 span,
@@ -223,7 +224,7 @@ impl Lowerer<'_> {
             Value::Expr(expr) => {
                 self.error(
                     expr.span(),
-                    format!("expected an activation method: one of {}", canonical(NAMES)),
+                    format!("expected an activation method: one of {}", listed(NAMES)),
                 );
                 return None;
             }
@@ -290,13 +291,13 @@ impl Lowerer<'_> {
                 })
             }
             _ => {
-                let hint = did_you_mean(name, all_aliases(NAMES));
+                let hint = did_you_mean(name, all_names(NAMES));
                 let diagnostic = self
                     .diag(
                         span,
                         format!(
                             "unknown activation '{name}': expected one of {}",
-                            canonical(NAMES)
+                            listed(NAMES)
                         ),
                     )
                     .with_hint_opt(hint);
@@ -479,7 +480,7 @@ impl Lowerer<'_> {
             Value::Expr(expr) => {
                 self.error(
                     expr.span(),
-                    format!("expected a defuzzifier: one of {}", canonical(DEFUZZIFIERS)),
+                    format!("expected a defuzzifier: one of {}", listed(DEFUZZIFIERS)),
                 );
                 return None;
             }

@@ -74,10 +74,10 @@ mod tests;
 use fuzzy_core::System;
 
 use crate::diagnostics::Diagnostic;
+use crate::formats::common::{exactly, read_with};
 use crate::formats::ExportError;
 
 use reader::read_diagnosed;
-use writer::fail;
 
 /// Reads a `.fcl` text into a validated [`System`].
 ///
@@ -98,7 +98,7 @@ pub fn read_with_warnings(
     source: &str,
     file_name: &str,
 ) -> Result<(System, Vec<Diagnostic>), crate::Error> {
-    read_diagnosed(source, file_name).map_err(|d| crate::Error::invalid(vec![d], source, file_name))
+    read_with(source, file_name, read_diagnosed)
 }
 
 /// Writes a system as `.fcl`, as fuzzylite 6 reads it back.
@@ -109,11 +109,7 @@ pub fn read_with_warnings(
 /// names that are not identifiers, rules fuzzylite cannot say (see [`crate::fll::write`]),
 /// and everything [`write_closest`] writes only in a closest form.
 pub fn write(system: &System) -> Result<String, ExportError> {
-    let (text, notes) = write_closest(system)?;
-    match notes.into_iter().next() {
-        Some(note) => Err(fail(note)),
-        None => Ok(text),
-    }
+    exactly("fcl", write_closest(system)?)
 }
 
 /// Writes a system as `.fcl`, in the closest form where FCL cannot state a setting, with a

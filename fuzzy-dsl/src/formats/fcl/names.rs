@@ -2,6 +2,8 @@
 
 use fuzzy_core::{Defuzzifier, SNorm, TNorm};
 
+use crate::formats::common::Names;
+
 /// Statements that open or close blocks.
 pub(super) const BLOCK_KEYWORDS: [&str; 13] = [
     "FUNCTION_BLOCK",
@@ -20,26 +22,26 @@ pub(super) const BLOCK_KEYWORDS: [&str; 13] = [
 ];
 
 /// FCL's t-norm names (IEC 61131-7 and fuzzylite's additions).
-pub(super) const FCL_TNORMS: [(&str, TNorm); 7] = [
-    ("MIN", TNorm::Minimum),
-    ("PROD", TNorm::Product),
-    ("BDIF", TNorm::BoundedDifference),
-    ("DPROD", TNorm::Drastic),
-    ("EPROD", TNorm::EinsteinProduct),
-    ("HPROD", TNorm::HamacherProduct),
-    ("NMIN", TNorm::NilpotentMinimum),
+pub(super) const FCL_TNORMS: &Names<TNorm> = &[
+    (&["MIN"], TNorm::Minimum),
+    (&["PROD"], TNorm::Product),
+    (&["BDIF"], TNorm::BoundedDifference),
+    (&["DPROD"], TNorm::Drastic),
+    (&["EPROD"], TNorm::EinsteinProduct),
+    (&["HPROD"], TNorm::HamacherProduct),
+    (&["NMIN"], TNorm::NilpotentMinimum),
 ];
 
 /// FCL's s-norm names; the first seven are the duals of [`FCL_TNORMS`], in order.
-pub(super) const FCL_SNORMS: [(&str, SNorm); 8] = [
-    ("MAX", SNorm::Maximum),
-    ("ASUM", SNorm::ProbabilisticSum),
-    ("BSUM", SNorm::BoundedSum),
-    ("DSUM", SNorm::Drastic),
-    ("ESUM", SNorm::EinsteinSum),
-    ("HSUM", SNorm::HamacherSum),
-    ("NMAX", SNorm::NilpotentMaximum),
-    ("NSUM", SNorm::NormalizedSum),
+pub(super) const FCL_SNORMS: &Names<SNorm> = &[
+    (&["MAX"], SNorm::Maximum),
+    (&["ASUM"], SNorm::ProbabilisticSum),
+    (&["BSUM"], SNorm::BoundedSum),
+    (&["DSUM"], SNorm::Drastic),
+    (&["ESUM"], SNorm::EinsteinSum),
+    (&["HSUM"], SNorm::HamacherSum),
+    (&["NMAX"], SNorm::NilpotentMaximum),
+    (&["NSUM"], SNorm::NormalizedSum),
 ];
 
 /// FCL's defuzzification methods, with fuzzylite's class names (index 1, for

@@ -5,7 +5,7 @@ use fuzzy_core::{Defuzzifier, SNorm, TNorm};
 
 use crate::ast::Span;
 use crate::diagnostics::{did_you_mean, Diagnostic};
-use crate::formats::common::parse_number;
+use crate::formats::common::{canonical, lookup, lookup_ignore_case, parse_number, Names};
 use crate::formats::fll::{TermDef, SNORM_NAMES, TNORM_NAMES};
 
 use super::names::{
@@ -412,51 +412,35 @@ impl<'a> Parser<'_, 'a> {
     }
 
     fn tnorm(&self, stmt: &Stmt<'a>, value: &'a str) -> Result<Option<TNorm>, Diagnostic> {
-        if value.eq_ignore_ascii_case("NONE") {
-            return Ok(None);
-        }
-        if let Some((_, t)) = FCL_TNORMS
-            .iter()
-            .find(|(n, _)| n.eq_ignore_ascii_case(value))
-        {
-            return Ok(Some(*t));
-        }
-        if let Some((_, t)) = TNORM_NAMES.iter().find(|(n, _)| *n == value) {
-            return Ok(Some(*t));
-        }
-        let names = FCL_TNORMS
-            .iter()
-            .map(|(n, _)| *n)
-            .chain(TNORM_NAMES.iter().map(|(n, _)| *n));
-        Err(self
-            .err(
-                stmt.line.span_of(value),
-                format!("unknown t-norm '{value}'"),
-            )
-            .with_hint_opt(did_you_mean(&value.to_ascii_uppercase(), names)))
+        self.norm(stmt, value, FCL_TNORMS, TNORM_NAMES, "t-norm")
     }
 
     fn snorm(&self, stmt: &Stmt<'a>, value: &'a str) -> Result<Option<SNorm>, Diagnostic> {
+        self.norm(stmt, value, FCL_SNORMS, SNORM_NAMES, "s-norm")
+    }
+
+    /// A norm by its FCL name (any case) or fuzzylite's, `NONE` for none.
+    fn norm<T: Copy>(
+        &self,
+        stmt: &Stmt<'a>,
+        value: &'a str,
+        fcl_names: &Names<T>,
+        fll_names: &Names<T>,
+        what: &str,
+    ) -> Result<Option<T>, Diagnostic> {
         if value.eq_ignore_ascii_case("NONE") {
             return Ok(None);
         }
-        if let Some((_, s)) = FCL_SNORMS
-            .iter()
-            .find(|(n, _)| n.eq_ignore_ascii_case(value))
+        if let Some(norm) =
+            lookup_ignore_case(fcl_names, value).or_else(|| lookup(fll_names, value))
         {
-            return Ok(Some(*s));
+            return Ok(Some(norm));
         }
-        if let Some((_, s)) = SNORM_NAMES.iter().find(|(n, _)| *n == value) {
-            return Ok(Some(*s));
-        }
-        let names = FCL_SNORMS
-            .iter()
-            .map(|(n, _)| *n)
-            .chain(SNORM_NAMES.iter().map(|(n, _)| *n));
+        let names = canonical(fcl_names).chain(canonical(fll_names));
         Err(self
             .err(
                 stmt.line.span_of(value),
-                format!("unknown s-norm '{value}'"),
+                format!("unknown {what} '{value}'"),
             )
             .with_hint_opt(did_you_mean(&value.to_ascii_uppercase(), names)))
     }

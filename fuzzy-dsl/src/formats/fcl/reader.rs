@@ -1,7 +1,7 @@
 //! Reading `.fcl` text: comments blanked, statements split, blocks opened and closed;
 //! the definitions it fills are built by the `.fll` reader.
 
-use fuzzy_core::{Activation, SNorm, System};
+use fuzzy_core::{SNorm, System};
 
 use crate::ast::Span;
 use crate::diagnostics::{did_you_mean, Diagnostic};
@@ -232,15 +232,7 @@ impl<'a> Parser<'_, 'a> {
                         Open::Defuzzify { output, at: stmt }
                     }
                     "RULEBLOCK" => {
-                        self.blocks.push(BlockDef {
-                            name: rest,
-                            enabled: true,
-                            conjunction: None,
-                            disjunction: None,
-                            implication: None,
-                            activation: Activation::General,
-                            rules: Vec::new(),
-                        });
+                        self.blocks.push(BlockDef::new(rest));
                         Open::Rules { at: stmt }
                     }
                     "OPTION" => Open::Option { at: stmt },
@@ -430,27 +422,11 @@ impl<'a> Parser<'_, 'a> {
             ));
         }
         if output {
-            self.outputs.push(OutputDef {
-                name,
-                line: stmt.line,
-                range: None,
-                lock_range: false,
-                aggregation: None,
-                defuzzifier: None,
-                default: f64::NAN,
-                lock_previous: false,
-                terms: Vec::new(),
-            });
+            self.outputs.push(OutputDef::new(name, stmt.line));
             self.output_blocks.push(None);
             self.accu_set.push(false);
         } else {
-            self.inputs.push(InputDef {
-                name,
-                line: stmt.line,
-                range: None,
-                lock_range: false,
-                terms: Vec::new(),
-            });
+            self.inputs.push(InputDef::new(name, stmt.line));
             self.input_blocks.push(None);
         }
         Ok(())

@@ -1,10 +1,9 @@
 //! Unit tests of the `.fcl` reader and writer.
 
 use fuzzy_core::{
-    Activation, Defuzzifier, Integration, NoFire, OutputSet, SNorm, SamplePoints, Shape, System,
-    TNorm,
+    Activation, Antecedent, Defuzzifier, Hedge, InputId, Integration, NoFire, OutputId, OutputSet,
+    RuleBlock, SNorm, SamplePoints, Shape, System, TNorm, TermId,
 };
-use fuzzy_core::{Antecedent, Hedge, InputId, OutputId, RuleBlock, TermId};
 
 use crate::diagnostics::Diagnostic;
 use crate::formats::fll::{self, GENERAL};

@@ -7,14 +7,14 @@ use fuzzy_core::{
     System, SystemType, TNorm,
 };
 
-use crate::formats::common::number;
-use crate::formats::fll::{self, DEFAULT_RESOLUTION, GENERAL};
+use crate::formats::common::{name_of, number};
+use crate::formats::fll::{self, DEFAULT_RESOLUTION, GENERAL, RULE_KEYWORDS};
 use crate::formats::ExportError;
 use crate::formula::Flavor;
 
 use super::names::{BLOCK_KEYWORDS, FCL_DEFUZZIFIERS, FCL_SNORMS, FCL_TNORMS};
 
-pub(super) fn fail(message: impl Into<String>) -> ExportError {
+fn fail(message: impl Into<String>) -> ExportError {
     ExportError::new("fcl", message)
 }
 
@@ -257,36 +257,16 @@ fn mf_text(name: &str, mf: &Mf) -> Result<String, ExportError> {
 }
 
 fn tnorm_text(t: TNorm) -> &'static str {
-    FCL_TNORMS
-        .iter()
-        .find(|(_, x)| *x == t)
-        .map_or_else(|| fll::tnorm_name(t), |(n, _)| n)
+    name_of(FCL_TNORMS, t).unwrap_or_else(|| fll::tnorm_name(t))
 }
 
 fn snorm_text(s: SNorm) -> &'static str {
-    FCL_SNORMS
-        .iter()
-        .find(|(_, x)| *x == s)
-        .map_or_else(|| fll::snorm_name(s), |(n, _)| n)
+    name_of(FCL_SNORMS, s).unwrap_or_else(|| fll::snorm_name(s))
 }
 
 /// Names must be identifiers that fuzzylite keeps as they are (its `Op::validName` drops
 /// other characters) and no keyword of the rules.
 fn check_name(kind: &str, name: &str) -> Result<(), ExportError> {
-    let reserved = [
-        "if",
-        "then",
-        "and",
-        "or",
-        "with",
-        "is",
-        "not",
-        "very",
-        "somewhat",
-        "extremely",
-        "seldom",
-        "any",
-    ];
     if name.is_empty()
         || name.starts_with(|c: char| c.is_ascii_digit())
         || !name
@@ -297,7 +277,7 @@ fn check_name(kind: &str, name: &str) -> Result<(), ExportError> {
             "{kind} name '{name}' is not an identifier (letters, digits, '_' and '.', not starting with a digit)"
         )));
     }
-    if reserved.iter().any(|r| r.eq_ignore_ascii_case(name)) {
+    if RULE_KEYWORDS.iter().any(|r| r.eq_ignore_ascii_case(name)) {
         return Err(fail(format!(
             "{kind} name '{name}' is a keyword of the rules"
         )));

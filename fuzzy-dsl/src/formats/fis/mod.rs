@@ -45,10 +45,11 @@ mod tests;
 use fuzzy_core::System;
 
 use crate::diagnostics::Diagnostic;
+use crate::formats::common::{exactly, read_with};
 use crate::formats::ExportError;
 
 use reader::read_diagnosed;
-use writer::{fail, write_system};
+use writer::write_system;
 
 pub use ini::MAX_COUNT;
 
@@ -58,7 +59,7 @@ pub(crate) use names::{
     matlab_mf, reducer_name, reducer_of, shape_to_matlab, snorm_name, snorm_of, tnorm_name,
     tnorm_of, MF_NAMES,
 };
-pub(crate) use rule_index::decode_index;
+pub(crate) use rule_index::{check_term, connection, decode_index, term_indices};
 
 /// MATLAB's number of output sample points in evalfis.
 pub const MATLAB_RESOLUTION: usize = 101;
@@ -84,7 +85,7 @@ pub fn read_with_warnings(
     source: &str,
     file_name: &str,
 ) -> Result<(System, Vec<Diagnostic>), crate::Error> {
-    read_diagnosed(source, file_name).map_err(|d| crate::Error::invalid(vec![d], source, file_name))
+    read_with(source, file_name, read_diagnosed)
 }
 
 /// Writes a system as `.fis`.
@@ -98,11 +99,7 @@ pub fn read_with_warnings(
 /// aggregations, explicit lower functions of interval sets (MATLAB builds them from scale
 /// and lag), interval constants, and shapes MATLAB and fuzzylite lack.
 pub fn write(system: &System) -> Result<String, ExportError> {
-    let (text, notes) = write_closest(system)?;
-    match notes.into_iter().next() {
-        Some(note) => Err(fail(note)),
-        None => Ok(text),
-    }
+    exactly("fis", write_closest(system)?)
 }
 
 /// Writes a system as `.fis`, in the closest form where MATLAB cannot state a setting,

@@ -3,7 +3,7 @@
 
 use fuzzy_core::{Defuzzifier, Mf, SNorm, Shape, TNorm, TypeReducer};
 
-use crate::formats::common::{number, parse_number};
+use crate::formats::common::{lookup, name_of, number, parse_number, Names};
 
 /// Builds a type-1 MF from MATLAB's (or fuzzylite's) name and parameter order.
 ///
@@ -270,95 +270,59 @@ pub(crate) fn shape_to_matlab(shape: &Shape) -> Option<(&'static str, Vec<f64>)>
     })
 }
 
-/// A t-norm by MATLAB/fuzzylite `.fis` name.
+/// MATLAB's t-norm names, then fuzzylite's (`.fis` files written by fuzzylite use them).
+pub(crate) const TNORMS: &Names<TNorm> = &[
+    (&["min", "minimum"], TNorm::Minimum),
+    (&["prod", "algebraic_product"], TNorm::Product),
+    (&["bounded_difference"], TNorm::BoundedDifference),
+    (&["drastic_product"], TNorm::Drastic),
+    (&["einstein_product"], TNorm::EinsteinProduct),
+    (&["hamacher_product"], TNorm::HamacherProduct),
+    (&["nilpotent_minimum"], TNorm::NilpotentMinimum),
+];
+
+/// MATLAB's s-norm names, then fuzzylite's.
+pub(crate) const SNORMS: &Names<SNorm> = &[
+    (&["max", "maximum"], SNorm::Maximum),
+    (&["probor", "algebraic_sum"], SNorm::ProbabilisticSum),
+    (&["bounded_sum"], SNorm::BoundedSum),
+    (&["drastic_sum"], SNorm::Drastic),
+    (&["einstein_sum"], SNorm::EinsteinSum),
+    (&["hamacher_sum"], SNorm::HamacherSum),
+    (&["nilpotent_maximum"], SNorm::NilpotentMaximum),
+    (&["normalized_sum"], SNorm::NormalizedSum),
+    (&["sum", "unbounded_sum"], SNorm::UnboundedSum),
+];
+
+/// MATLAB's defuzzification methods.
+pub(super) const DEFUZZIFIERS: &Names<Defuzzifier> = &[
+    (&["centroid"], Defuzzifier::Centroid),
+    (&["bisector"], Defuzzifier::Bisector),
+    (&["mom"], Defuzzifier::MeanOfMaximum),
+    (&["som"], Defuzzifier::SmallestOfMaximum),
+    (&["lom"], Defuzzifier::LargestOfMaximum),
+    (&["wtaver"], Defuzzifier::WeightedAverage),
+    (&["wtsum"], Defuzzifier::WeightedSum),
+];
+
+/// A t-norm by `.fis` name.
 pub(crate) fn tnorm_of(name: &str) -> Option<TNorm> {
-    Some(match name {
-        "min" | "minimum" => TNorm::Minimum,
-        "prod" | "algebraic_product" => TNorm::Product,
-        "bounded_difference" => TNorm::BoundedDifference,
-        "drastic_product" => TNorm::Drastic,
-        "einstein_product" => TNorm::EinsteinProduct,
-        "hamacher_product" => TNorm::HamacherProduct,
-        "nilpotent_minimum" => TNorm::NilpotentMinimum,
-        _ => return None,
-    })
+    lookup(TNORMS, name)
 }
 
-/// An s-norm by MATLAB/fuzzylite `.fis` name.
+/// An s-norm by `.fis` name.
 pub(crate) fn snorm_of(name: &str) -> Option<SNorm> {
-    Some(match name {
-        "max" | "maximum" => SNorm::Maximum,
-        "probor" | "algebraic_sum" => SNorm::ProbabilisticSum,
-        "bounded_sum" => SNorm::BoundedSum,
-        "drastic_sum" => SNorm::Drastic,
-        "einstein_sum" => SNorm::EinsteinSum,
-        "hamacher_sum" => SNorm::HamacherSum,
-        "nilpotent_maximum" => SNorm::NilpotentMaximum,
-        "normalized_sum" => SNorm::NormalizedSum,
-        "sum" | "unbounded_sum" => SNorm::UnboundedSum,
-        _ => return None,
-    })
+    lookup(SNORMS, name)
 }
 
+/// The `.fis` name of a t-norm (MATLAB's where it has one).
 pub(crate) fn tnorm_name(t: TNorm) -> &'static str {
-    match t {
-        TNorm::Minimum => "min",
-        TNorm::Product => "prod",
-        TNorm::BoundedDifference => "bounded_difference",
-        TNorm::Drastic => "drastic_product",
-        TNorm::EinsteinProduct => "einstein_product",
-        TNorm::HamacherProduct => "hamacher_product",
-        TNorm::NilpotentMinimum => "nilpotent_minimum",
-    }
+    name_of(TNORMS, t).expect("TNORMS names every t-norm (tested)")
 }
 
+/// The `.fis` name of an s-norm (MATLAB's where it has one).
 pub(crate) fn snorm_name(s: SNorm) -> &'static str {
-    match s {
-        SNorm::Maximum => "max",
-        SNorm::ProbabilisticSum => "probor",
-        SNorm::BoundedSum => "bounded_sum",
-        SNorm::Drastic => "drastic_sum",
-        SNorm::EinsteinSum => "einstein_sum",
-        SNorm::HamacherSum => "hamacher_sum",
-        SNorm::NilpotentMaximum => "nilpotent_maximum",
-        SNorm::NormalizedSum => "normalized_sum",
-        SNorm::UnboundedSum => "sum",
-    }
-}
-
-pub(super) const TNORM_NAMES: [&str; 7] = [
-    "min",
-    "prod",
-    "bounded_difference",
-    "drastic_product",
-    "einstein_product",
-    "hamacher_product",
-    "nilpotent_minimum",
-];
-pub(super) const SNORM_NAMES: [&str; 9] = [
-    "max",
-    "probor",
-    "bounded_sum",
-    "drastic_sum",
-    "einstein_sum",
-    "hamacher_sum",
-    "nilpotent_maximum",
-    "normalized_sum",
-    "sum",
-];
-
-/// A defuzzifier by `.fis` name.
-pub(super) fn defuzzifier_of(name: &str) -> Option<Defuzzifier> {
-    Some(match name {
-        "centroid" => Defuzzifier::Centroid,
-        "bisector" => Defuzzifier::Bisector,
-        "mom" => Defuzzifier::MeanOfMaximum,
-        "som" => Defuzzifier::SmallestOfMaximum,
-        "lom" => Defuzzifier::LargestOfMaximum,
-        "wtaver" => Defuzzifier::WeightedAverage,
-        "wtsum" => Defuzzifier::WeightedSum,
-        _ => return None,
-    })
+    name_of(SNORMS, s).expect("SNORMS names every s-norm (tested)")
 }
 
 /// MATLAB's type-reduction names (and those of the IT2-FLS toolbox's `TypeRedMethod`).
@@ -406,4 +370,19 @@ pub(crate) fn reducer_name(reducer: TypeReducer) -> Option<String> {
         TypeReducer::Bmm { m, n } => format!("bmm({},{})", number(m), number(n)),
         _ => return None,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_norm_has_a_name() {
+        for t in TNorm::ALL {
+            assert_eq!(tnorm_of(tnorm_name(t)), Some(t));
+        }
+        for s in SNorm::ALL {
+            assert_eq!(snorm_of(snorm_name(s)), Some(s));
+        }
+    }
 }

@@ -4,23 +4,20 @@
 use std::cell::RefCell;
 
 use fuzzy_core::formula::Var;
-use fuzzy_core::Formula;
 use fuzzy_core::{
-    Activation, Antecedent, Consequent, Defuzzifier, Hedge, Input, InputId, Integration, Interval,
-    IntervalMf, Linear, Mf, NoFire, Output, OutputId, OutputMethod, OutputSet, Rule, RuleBlock,
-    SNorm, SamplePoints, System, SystemType, TNorm, TermId, TypeReducer,
+    Activation, Antecedent, Consequent, Defuzzifier, Formula, Hedge, Input, InputId, Integration,
+    Interval, IntervalMf, Linear, Mf, NoFire, Output, OutputId, OutputMethod, OutputSet, Rule,
+    RuleBlock, SNorm, SamplePoints, System, SystemType, TNorm, TermId, TypeReducer,
 };
 
 use crate::ast::Span;
 use crate::diagnostics::{did_you_mean, Diagnostic};
-use crate::formats::common::{diag, parse_number, Line};
+use crate::formats::common::{canonical, diag, lookup, parse_number, unique_names, Line, Names};
 use crate::formula::parse_formula;
 
 use super::ini::{Entry, Ini, MfSpec, Section};
-use super::names::{
-    defuzzifier_of, matlab_mf, reducer_of, snorm_of, tnorm_of, MF_NAMES, SNORM_NAMES, TNORM_NAMES,
-};
-use super::rule_index::decode_index;
+use super::names::{matlab_mf, reducer_of, DEFUZZIFIERS, MF_NAMES, SNORMS, TNORMS};
+use super::rule_index::{check_term, connection, decode_index, term_indices};
 use super::{MATLAB_DEFAULT_LAG, MATLAB_RESOLUTION};
 
 pub(super) fn read_diagnosed(
@@ -101,10 +98,10 @@ impl<'a> Reader<'_, 'a> {
         };
         let settings = Settings {
             kind,
-            and: self.norm(system_section, "AndMethod", "min", tnorm_of, &TNORM_NAMES)?,
-            or: self.norm(system_section, "OrMethod", "max", snorm_of, &SNORM_NAMES)?,
-            implication: self.norm(system_section, "ImpMethod", "min", tnorm_of, &TNORM_NAMES)?,
-            aggregation: self.norm(system_section, "AggMethod", "max", snorm_of, &SNORM_NAMES)?,
+            and: self.norm(system_section, "AndMethod", "min", TNORMS)?,
+            or: self.norm(system_section, "OrMethod", "max", SNORMS)?,
+            implication: self.norm(system_section, "ImpMethod", "min", TNORMS)?,
+            aggregation: self.norm(system_section, "AggMethod", "max", SNORMS)?,
             defuzzifier: self.norm(
                 system_section,
                 "DefuzzMethod",
@@ -113,10 +110,7 @@ impl<'a> Reader<'_, 'a> {
                 } else {
                     "centroid"
                 },
-                defuzzifier_of,
-                &[
-                    "centroid", "bisector", "mom", "som", "lom", "wtaver", "wtsum",
-                ],
+                DEFUZZIFIERS,
             )?,
             reducer: match system_section.get("TypeReductionMethod") {
                 None => TypeReducer::KarnikMendel,
@@ -191,21 +185,21 @@ impl<'a> Reader<'_, 'a> {
         Ok(system)
     }
 
-    fn norm<T>(
+    /// The norm or defuzzifier named by `key`, `default` when the key is missing.
+    fn norm<T: Copy>(
         &self,
         section: &Section<'_>,
         key: &str,
         default: &str,
-        of: impl Fn(&str) -> Option<T>,
-        names: &[&str],
+        names: &Names<T>,
     ) -> Result<T, Diagnostic> {
         let (name, span) = match section.get(key) {
             Some(e) => (self.ini.string(e)?, e.value_span()),
             None => (default, section.header.span()),
         };
-        of(name).ok_or_else(|| {
+        lookup(names, name).ok_or_else(|| {
             self.err(span, format!("unknown {key} '{name}'"))
-                .with_hint_opt(did_you_mean(name, names.iter().copied()))
+                .with_hint_opt(did_you_mean(name, canonical(names)))
         })
     }
 
@@ -492,35 +486,19 @@ impl<'a> Reader<'_, 'a> {
     /// The names of a variable's terms, with later duplicates renamed `NAME_2`, `NAME_3`,
     /// ... (each with a warning).
     fn unique_names(&self, kind: &str, variable: &str, specs: &[MfSpec<'_>]) -> Vec<String> {
-        let mut names: Vec<String> = Vec::with_capacity(specs.len());
-        for spec in specs {
-            let mut name = spec.name.to_owned();
-            if names.contains(&name) {
-                let mut k = 2;
-                while names.contains(&format!("{}_{k}", spec.name))
-                    || specs.iter().any(|s| s.name == format!("{}_{k}", spec.name))
-                {
-                    k += 1;
-                }
-                name = format!("{}_{k}", spec.name);
-                let first = specs
-                    .iter()
-                    .find(|s| s.name == spec.name)
-                    .expect("a duplicate has a first");
-                self.warnings.borrow_mut().push(
-                    self.err(
-                        spec.name_span,
-                        format!(
-                            "{kind} '{variable}': duplicate term name '{}' renamed '{name}' (rules refer to terms by index)",
-                            spec.name
-                        ),
-                    )
-                    .with_label(first.name_span, "the first term of that name"),
-                );
-            }
-            names.push(name);
-        }
-        names
+        let names: Vec<&str> = specs.iter().map(|spec| spec.name).collect();
+        unique_names(&names, |idx, name, first| {
+            self.warnings.borrow_mut().push(
+                self.err(
+                    specs[idx].name_span,
+                    format!(
+                        "{kind} '{variable}': duplicate term name '{}' renamed '{name}' (rules refer to terms by index)",
+                        specs[idx].name
+                    ),
+                )
+                .with_label(specs[first].name_span, "the first term of that name"),
+            );
+        })
     }
 
     fn rules(&self, system: &System, settings: &Settings) -> Result<RuleBlock, Diagnostic> {
@@ -593,22 +571,8 @@ impl<'a> Reader<'_, 'a> {
                 (&indices[..split], &indices[split..])
             }
         };
-        let numbers = |part: &str| -> Result<Vec<(f64, Span)>, Diagnostic> {
-            part.split_whitespace()
-                .map(|w| {
-                    parse_number(w)
-                        .map(|v| (v, line.span_of(w)))
-                        .ok_or_else(|| {
-                            self.err(
-                                line.span_of(w),
-                                format!("expected a term index, found '{w}'"),
-                            )
-                        })
-                })
-                .collect()
-        };
-        let antecedents = numbers(antecedent_text)?;
-        let consequents = numbers(consequent_text)?;
+        let antecedents = term_indices(line, antecedent_text, |span, m| self.err(span, m))?;
+        let consequents = term_indices(line, consequent_text, |span, m| self.err(span, m))?;
         if antecedents.len() != n_inputs {
             let span = if antecedent_text.trim().is_empty() {
                 line.span()
@@ -656,11 +620,7 @@ impl<'a> Reader<'_, 'a> {
         } else {
             line.span_of(connection_text)
         };
-        let is_or = match parse_number(connection_text) {
-            Some(1.0) => false,
-            Some(2.0) => true,
-            _ => return Err(self.err(connection_span, "expected the connection 1 (and) or 2 (or)")),
-        };
+        let is_or = connection(connection_text).map_err(|m| self.err(connection_span, m))?;
         let mut leaves = Vec::new();
         for (input_idx, &(code, span)) in antecedents.iter().enumerate() {
             let (term, hedges) = decode_index(code).map_err(|m| self.err(span, m))?;
@@ -676,16 +636,8 @@ impl<'a> Reader<'_, 'a> {
             } else {
                 term
             };
-            if term > variable.terms().len() {
-                return Err(self.err(
-                    span,
-                    format!(
-                        "input '{}' has {} terms, no term {term}",
-                        variable.name(),
-                        variable.terms().len()
-                    ),
-                ));
-            }
+            check_term("input", variable.name(), variable.terms().len(), term)
+                .map_err(|m| self.err(span, m))?;
             leaves.push(Antecedent::is_hedged(
                 InputId(input_idx),
                 TermId(term - 1),
@@ -721,16 +673,8 @@ impl<'a> Reader<'_, 'a> {
                 continue;
             }
             let variable = &system.outputs()[output_idx];
-            if term > variable.terms().len() {
-                return Err(self.err(
-                    span,
-                    format!(
-                        "output '{}' has {} terms, no term {term}",
-                        variable.name(),
-                        variable.terms().len()
-                    ),
-                ));
-            }
+            check_term("output", variable.name(), variable.terms().len(), term)
+                .map_err(|m| self.err(span, m))?;
             // fuzzylite's encoded hedges (`1.2` is `very`): on a Mamdani output they hedge
             // the set (MATLAB's negative index is `not`); on the others the activation
             // degree, carried over to the later conclusions as fuzzylite's

@@ -3,7 +3,9 @@
 
 use fuzzy_core::Hedge;
 
-use crate::formats::common::number;
+use crate::ast::Span;
+use crate::diagnostics::Diagnostic;
+use crate::formats::common::{number, parse_number, Line};
 
 use super::ini::MAX_COUNT;
 
@@ -71,4 +73,58 @@ pub(super) fn encode_index(term: usize, hedges: &[Hedge]) -> Option<String> {
     };
     let value = term as f64 + decimal;
     Some(number(if negated { -value } else { value }))
+}
+
+/// The term indices of `part` (a part of `line`), each with its span.
+///
+/// # Errors
+/// A diagnostic (made by `err`) at the first word that is no number.
+pub(crate) fn term_indices(
+    line: &Line<'_>,
+    part: &str,
+    err: impl Fn(Span, String) -> Diagnostic,
+) -> Result<Vec<(f64, Span)>, Diagnostic> {
+    part.split_whitespace()
+        .map(|w| {
+            parse_number(w)
+                .map(|v| (v, line.span_of(w)))
+                .ok_or_else(|| {
+                    err(
+                        line.span_of(w),
+                        format!("expected a term index, found '{w}'"),
+                    )
+                })
+        })
+        .collect()
+}
+
+/// Checks that the 1-based `term` is one of the `n_terms` terms of the `kind` variable
+/// `name`.
+///
+/// # Errors
+/// The message (the caller locates it).
+pub(crate) fn check_term(
+    kind: &str,
+    name: &str,
+    n_terms: usize,
+    term: usize,
+) -> Result<(), String> {
+    if term > n_terms {
+        return Err(format!(
+            "{kind} '{name}' has {n_terms} terms, no term {term}"
+        ));
+    }
+    Ok(())
+}
+
+/// A rule's connection: 1 is AND, 2 is OR (`true`).
+///
+/// # Errors
+/// The message (the caller locates it).
+pub(crate) fn connection(text: &str) -> Result<bool, &'static str> {
+    match parse_number(text) {
+        Some(1.0) => Ok(false),
+        Some(2.0) => Ok(true),
+        _ => Err("expected the connection 1 (and) or 2 (or)"),
+    }
 }

@@ -16,7 +16,7 @@ use super::names::{reducer_name, shape_to_matlab, snorm_name, tnorm_name};
 use super::rule_index::encode_index;
 use super::MATLAB_RESOLUTION;
 
-pub(super) fn fail(message: impl Into<String>) -> ExportError {
+fn fail(message: impl Into<String>) -> ExportError {
     ExportError::new("fis", message)
 }
 

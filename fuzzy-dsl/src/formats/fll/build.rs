@@ -2,14 +2,14 @@
 //! unique names, membership functions, formulas and rule blocks.
 
 use fuzzy_core::formula::Var;
-use fuzzy_core::{BuildError, Formula as CoreFormula};
 use fuzzy_core::{
-    Defuzzifier, Input, Integration, IntervalMf, Linear, Mf, NoFire, OutOfRange, Output, OutputSet,
-    SamplePoints, System, SystemType,
+    BuildError, Defuzzifier, Formula as CoreFormula, Input, Integration, IntervalMf, Linear, Mf,
+    NoFire, OutOfRange, Output, OutputSet, SamplePoints, System, SystemType,
 };
 
 use crate::ast::Span;
 use crate::diagnostics::{did_you_mean, Diagnostic};
+use crate::formats::common::unique_names;
 use crate::formula::parse_formula;
 
 use super::linear::linear_formula;
@@ -175,35 +175,20 @@ impl<'a> Reader<'a> {
     /// ... (each with a warning): fuzzylite accepts duplicates and resolves a name in rules
     /// to the first term with it (`Variable::getTerm`), which the renaming keeps.
     fn unique_names(&self, kind: &str, variable: &str, terms: &[TermDef<'a>]) -> Vec<String> {
-        let mut names: Vec<String> = Vec::with_capacity(terms.len());
-        for term in terms {
-            let mut name = term.name.to_owned();
-            if names.contains(&name) {
-                let mut k = 2;
-                while names.contains(&format!("{}_{k}", term.name))
-                    || terms.iter().any(|t| t.name == format!("{}_{k}", term.name))
-                {
-                    k += 1;
-                }
-                name = format!("{}_{k}", term.name);
-                let first = terms
-                    .iter()
-                    .find(|t| t.name == term.name)
-                    .expect("a duplicate has a first");
-                self.warnings.borrow_mut().push(
-                    self.err(
-                        term.span,
-                        format!(
-                            "{kind} '{variable}': duplicate term name '{}' renamed '{name}'; rules naming '{}' use the first (as fuzzylite does)",
-                            term.name, term.name
-                        ),
-                    )
-                    .with_label(first.span, "the first term of that name"),
-                );
-            }
-            names.push(name);
-        }
-        names
+        let names: Vec<&str> = terms.iter().map(|term| term.name).collect();
+        unique_names(&names, |idx, name, first| {
+            let term = &terms[idx];
+            self.warnings.borrow_mut().push(
+                self.err(
+                    term.span,
+                    format!(
+                        "{kind} '{variable}': duplicate term name '{}' renamed '{name}'; rules naming '{}' use the first (as fuzzylite does)",
+                        term.name, term.name
+                    ),
+                )
+                .with_label(terms[first].span, "the first term of that name"),
+            );
+        })
     }
 
     /// A `Function` term's formula, over `x` (the degree), the inputs and the outputs.

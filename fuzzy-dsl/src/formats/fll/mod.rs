@@ -70,15 +70,17 @@ use fuzzy_core::rule::Comparison;
 use fuzzy_core::{Activation, System};
 
 use crate::diagnostics::Diagnostic;
+use crate::formats::common::{exactly, read_with};
 use crate::formats::ExportError;
 
 use reader::read_diagnosed;
-use writer::{fail, Writer};
+use writer::Writer;
 
 // What `.fcl` (which shares the definitions, the reader's checks and the rule syntax) and
 // `.fis` use.
 pub(crate) use names::{shape_to_fll, snorm_name, tnorm_name, SNORM_NAMES, TNORM_NAMES};
 pub(crate) use reader::{BlockDef, InputDef, OutputDef, Reader, TermDef};
+pub(crate) use rules::RULE_KEYWORDS;
 pub(crate) use writer::{formula_text, general_note, rule_text};
 
 /// fuzzylite's tolerance in comparisons (`fuzzylite::macheps`).
@@ -117,7 +119,7 @@ pub fn read_with_warnings(
     source: &str,
     file_name: &str,
 ) -> Result<(System, Vec<Diagnostic>), crate::Error> {
-    read_diagnosed(source, file_name).map_err(|d| crate::Error::invalid(vec![d], source, file_name))
+    read_with(source, file_name, read_diagnosed)
 }
 
 /// Writes a system as `.fll`.
@@ -128,11 +130,7 @@ pub fn read_with_warnings(
 /// negations of compound conditions, hedges on conclusions, names with spaces, and
 /// shapes fuzzylite lacks.
 pub fn write(system: &System) -> Result<String, ExportError> {
-    let (text, notes) = write_closest(system)?;
-    match notes.into_iter().next() {
-        Some(note) => Err(fail(note)),
-        None => Ok(text),
-    }
+    exactly("fll", write_closest(system)?)
 }
 
 /// Writes a system as `.fll`, in the closest form where fuzzylite cannot state a setting

@@ -2,7 +2,9 @@
 //! both ways.
 
 use fuzzy_core::rule::Comparison;
-use fuzzy_core::{Hedge, SNorm, Shape, TNorm};
+use fuzzy_core::{Defuzzifier, Hedge, SNorm, Shape, TNorm};
+
+use crate::formats::common::{name_of, Names};
 
 pub(crate) const TERM_NAMES: [&str; 20] = [
     "Triangle",
@@ -28,55 +30,46 @@ pub(crate) const TERM_NAMES: [&str; 20] = [
 ];
 
 /// fuzzylite's t-norm names.
-pub(crate) const TNORM_NAMES: [(&str, TNorm); 7] = [
-    ("Minimum", TNorm::Minimum),
-    ("AlgebraicProduct", TNorm::Product),
-    ("BoundedDifference", TNorm::BoundedDifference),
-    ("DrasticProduct", TNorm::Drastic),
-    ("EinsteinProduct", TNorm::EinsteinProduct),
-    ("HamacherProduct", TNorm::HamacherProduct),
-    ("NilpotentMinimum", TNorm::NilpotentMinimum),
+pub(crate) const TNORM_NAMES: &Names<TNorm> = &[
+    (&["Minimum"], TNorm::Minimum),
+    (&["AlgebraicProduct"], TNorm::Product),
+    (&["BoundedDifference"], TNorm::BoundedDifference),
+    (&["DrasticProduct"], TNorm::Drastic),
+    (&["EinsteinProduct"], TNorm::EinsteinProduct),
+    (&["HamacherProduct"], TNorm::HamacherProduct),
+    (&["NilpotentMinimum"], TNorm::NilpotentMinimum),
 ];
 
 /// fuzzylite's s-norm names.
-pub(crate) const SNORM_NAMES: [(&str, SNorm); 9] = [
-    ("Maximum", SNorm::Maximum),
-    ("AlgebraicSum", SNorm::ProbabilisticSum),
-    ("BoundedSum", SNorm::BoundedSum),
-    ("DrasticSum", SNorm::Drastic),
-    ("EinsteinSum", SNorm::EinsteinSum),
-    ("HamacherSum", SNorm::HamacherSum),
-    ("NilpotentMaximum", SNorm::NilpotentMaximum),
-    ("NormalizedSum", SNorm::NormalizedSum),
-    ("UnboundedSum", SNorm::UnboundedSum),
+pub(crate) const SNORM_NAMES: &Names<SNorm> = &[
+    (&["Maximum"], SNorm::Maximum),
+    (&["AlgebraicSum"], SNorm::ProbabilisticSum),
+    (&["BoundedSum"], SNorm::BoundedSum),
+    (&["DrasticSum"], SNorm::Drastic),
+    (&["EinsteinSum"], SNorm::EinsteinSum),
+    (&["HamacherSum"], SNorm::HamacherSum),
+    (&["NilpotentMaximum"], SNorm::NilpotentMaximum),
+    (&["NormalizedSum"], SNorm::NormalizedSum),
+    (&["UnboundedSum"], SNorm::UnboundedSum),
 ];
 
-pub(crate) fn tnorm_of(name: &str) -> Option<TNorm> {
-    TNORM_NAMES
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, t)| *t)
-}
-
-pub(crate) fn snorm_of(name: &str) -> Option<SNorm> {
-    SNORM_NAMES
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, s)| *s)
-}
+/// fuzzylite's defuzzifier names.
+pub(super) const DEFUZZIFIER_NAMES: &Names<Defuzzifier> = &[
+    (&["Centroid"], Defuzzifier::Centroid),
+    (&["Bisector"], Defuzzifier::Bisector),
+    (&["MeanOfMaximum"], Defuzzifier::MeanOfMaximum),
+    (&["SmallestOfMaximum"], Defuzzifier::SmallestOfMaximum),
+    (&["LargestOfMaximum"], Defuzzifier::LargestOfMaximum),
+    (&["WeightedAverage"], Defuzzifier::WeightedAverage),
+    (&["WeightedSum"], Defuzzifier::WeightedSum),
+];
 
 pub(crate) fn tnorm_name(t: TNorm) -> &'static str {
-    TNORM_NAMES
-        .iter()
-        .find(|(_, x)| *x == t)
-        .map_or("Minimum", |(n, _)| n)
+    name_of(TNORM_NAMES, t).unwrap_or("Minimum")
 }
 
 pub(crate) fn snorm_name(s: SNorm) -> &'static str {
-    SNORM_NAMES
-        .iter()
-        .find(|(_, x)| *x == s)
-        .map_or("Maximum", |(n, _)| n)
+    name_of(SNORM_NAMES, s).unwrap_or("Maximum")
 }
 
 pub(super) fn hedge_of(word: &str) -> Option<Hedge> {

@@ -8,9 +8,9 @@ use fuzzy_core::{Activation, Defuzzifier, SNorm, System, TNorm};
 
 use crate::ast::Span;
 use crate::diagnostics::{did_you_mean, Diagnostic};
-use crate::formats::common::{diag, lines, parse_number, words, Line};
+use crate::formats::common::{canonical, diag, lines, lookup, parse_number, words, Line, Names};
 
-use super::names::{comparison_of, snorm_of, tnorm_of, SNORM_NAMES, TNORM_NAMES};
+use super::names::{comparison_of, DEFUZZIFIER_NAMES, SNORM_NAMES, TNORM_NAMES};
 use super::MAX_RESOLUTION;
 
 pub(super) fn read_diagnosed(
@@ -73,6 +73,51 @@ pub(crate) struct BlockDef<'a> {
     pub(crate) implication: Option<TNorm>,
     pub(crate) activation: Activation,
     pub(crate) rules: Vec<(Line<'a>, &'a str)>,
+}
+
+impl<'a> InputDef<'a> {
+    /// An input named on `line`, before its properties.
+    pub(crate) fn new(name: &'a str, line: Line<'a>) -> Self {
+        InputDef {
+            name,
+            line,
+            range: None,
+            lock_range: false,
+            terms: Vec::new(),
+        }
+    }
+}
+
+impl<'a> OutputDef<'a> {
+    /// An output named on `line`, before its properties: no default (NaN), as fuzzylite.
+    pub(crate) fn new(name: &'a str, line: Line<'a>) -> Self {
+        OutputDef {
+            name,
+            line,
+            range: None,
+            lock_range: false,
+            aggregation: None,
+            defuzzifier: None,
+            default: f64::NAN,
+            lock_previous: false,
+            terms: Vec::new(),
+        }
+    }
+}
+
+impl<'a> BlockDef<'a> {
+    /// A rule block, before its properties: enabled, fuzzylite's `General` activation.
+    pub(crate) fn new(name: &'a str) -> Self {
+        BlockDef {
+            name,
+            enabled: true,
+            conjunction: None,
+            disjunction: None,
+            implication: None,
+            activation: Activation::General,
+            rules: Vec::new(),
+        }
+    }
 }
 
 enum Section<'a> {
@@ -139,38 +184,14 @@ impl<'a> Reader<'a> {
                         return Err(self.err(value_span, "expected a variable name without spaces"));
                     }
                     section = if key == "InputVariable" {
-                        Section::Input(InputDef {
-                            name: value,
-                            line,
-                            range: None,
-                            lock_range: false,
-                            terms: Vec::new(),
-                        })
+                        Section::Input(InputDef::new(value, line))
                     } else {
-                        Section::Output(OutputDef {
-                            name: value,
-                            line,
-                            range: None,
-                            lock_range: false,
-                            aggregation: None,
-                            defuzzifier: None,
-                            default: f64::NAN,
-                            lock_previous: false,
-                            terms: Vec::new(),
-                        })
+                        Section::Output(OutputDef::new(value, line))
                     };
                 }
                 "RuleBlock" => {
                     flush(&mut section, &mut inputs, &mut outputs, &mut blocks);
-                    section = Section::Block(BlockDef {
-                        name: value,
-                        enabled: true,
-                        conjunction: None,
-                        disjunction: None,
-                        implication: None,
-                        activation: Activation::General,
-                        rules: Vec::new(),
-                    });
+                    section = Section::Block(BlockDef::new(value));
                 }
                 _ => self.property(&mut section, line, key, key_span, value, value_span)?,
             }
@@ -357,22 +378,27 @@ impl<'a> Reader<'a> {
     }
 
     fn tnorm(&self, value: &str, span: Span) -> Result<Option<TNorm>, Diagnostic> {
-        if value == "none" || value.is_empty() {
-            return Ok(None);
-        }
-        tnorm_of(value).map(Some).ok_or_else(|| {
-            self.err(span, format!("unknown t-norm '{value}'"))
-                .with_hint_opt(did_you_mean(value, TNORM_NAMES.iter().map(|(n, _)| *n)))
-        })
+        self.norm(value, span, TNORM_NAMES, "t-norm")
     }
 
     fn snorm(&self, value: &str, span: Span) -> Result<Option<SNorm>, Diagnostic> {
+        self.norm(value, span, SNORM_NAMES, "s-norm")
+    }
+
+    /// A norm by name, `none` (or nothing) for none.
+    fn norm<T: Copy>(
+        &self,
+        value: &str,
+        span: Span,
+        names: &Names<T>,
+        what: &str,
+    ) -> Result<Option<T>, Diagnostic> {
         if value == "none" || value.is_empty() {
             return Ok(None);
         }
-        snorm_of(value).map(Some).ok_or_else(|| {
-            self.err(span, format!("unknown s-norm '{value}'"))
-                .with_hint_opt(did_you_mean(value, SNORM_NAMES.iter().map(|(n, _)| *n)))
+        lookup(names, value).map(Some).ok_or_else(|| {
+            self.err(span, format!("unknown {what} '{value}'"))
+                .with_hint_opt(did_you_mean(value, canonical(names)))
         })
     }
 
@@ -389,28 +415,10 @@ impl<'a> Reader<'a> {
         if name == "none" {
             return Ok(None);
         }
-        let defuzzifier = match name {
-            "Centroid" => Defuzzifier::Centroid,
-            "Bisector" => Defuzzifier::Bisector,
-            "MeanOfMaximum" => Defuzzifier::MeanOfMaximum,
-            "SmallestOfMaximum" => Defuzzifier::SmallestOfMaximum,
-            "LargestOfMaximum" => Defuzzifier::LargestOfMaximum,
-            "WeightedAverage" => Defuzzifier::WeightedAverage,
-            "WeightedSum" => Defuzzifier::WeightedSum,
-            _ => {
-                let known = [
-                    "Centroid",
-                    "Bisector",
-                    "MeanOfMaximum",
-                    "SmallestOfMaximum",
-                    "LargestOfMaximum",
-                    "WeightedAverage",
-                    "WeightedSum",
-                ];
-                return Err(self
-                    .err(name_span, format!("unknown defuzzifier '{name}'"))
-                    .with_hint_opt(did_you_mean(name, known)));
-            }
+        let Some(defuzzifier) = lookup(DEFUZZIFIER_NAMES, name) else {
+            return Err(self
+                .err(name_span, format!("unknown defuzzifier '{name}'"))
+                .with_hint_opt(did_you_mean(name, canonical(DEFUZZIFIER_NAMES))));
         };
         if parts.len() > 2 {
             return Err(self.err(span, "expected 'defuzzifier: NAME [RESOLUTION or TYPE]'"));

@@ -3,10 +3,9 @@
 
 use std::collections::HashMap;
 
-use fuzzy_core::OutputMethod;
 use fuzzy_core::{
-    Activation, Antecedent, Consequent, Hedge, OutputId, Rule, RuleBlock, SNorm, System, TNorm,
-    TermId,
+    Activation, Antecedent, Consequent, Hedge, OutputId, OutputMethod, Rule, RuleBlock, SNorm,
+    System, TNorm, TermId,
 };
 
 use crate::ast::Span;
@@ -99,8 +98,8 @@ impl<'a> Reader<'a> {
 }
 
 /// Rule keywords and hedges, which FCL writes in any case (IEC 61131-3 keywords are
-/// case-insensitive).
-const RULE_KEYWORDS: [&str; 12] = [
+/// case-insensitive), and which the writers refuse as names.
+pub(crate) const RULE_KEYWORDS: [&str; 12] = [
     "if",
     "then",
     "is",

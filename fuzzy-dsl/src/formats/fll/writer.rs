@@ -4,16 +4,16 @@ use std::fmt::Write as _;
 
 use fuzzy_core::formula::Var;
 use fuzzy_core::{
-    Activation, Antecedent, Defuzzifier, Hedge, Integration, Mf, NoFire, OutOfRange, Output,
-    OutputSet, Rule, RuleBlock, SamplePoints, System, SystemType,
+    Activation, Antecedent, Defuzzifier, Formula as CoreFormula, Hedge, Integration, Mf, NoFire,
+    OutOfRange, Output, OutputMethod, OutputSet, Rule, RuleBlock, SamplePoints, System, SystemType,
 };
-use fuzzy_core::{Formula as CoreFormula, OutputMethod};
 
 use crate::formats::common::number;
 use crate::formats::ExportError;
 use crate::formula::{print_formula, Flavor};
 
 use super::names::{comparison_name, hedge_name, shape_to_fll, snorm_name, tnorm_name};
+use super::rules::RULE_KEYWORDS;
 use super::GENERAL;
 
 #[derive(Default)]
@@ -55,25 +55,11 @@ pub(crate) fn formula_text(
     ))
 }
 
-pub(super) fn fail(message: impl Into<String>) -> ExportError {
+fn fail(message: impl Into<String>) -> ExportError {
     ExportError::new("fll", message)
 }
 
 fn check_name(kind: &str, name: &str) -> Result<(), ExportError> {
-    let reserved = [
-        "if",
-        "then",
-        "and",
-        "or",
-        "with",
-        "is",
-        "not",
-        "very",
-        "somewhat",
-        "extremely",
-        "seldom",
-        "any",
-    ];
     if name.is_empty()
         || name
             .contains(|c: char| c.is_whitespace() || c == '#' || c == '(' || c == ')' || c == ':')
@@ -82,7 +68,7 @@ fn check_name(kind: &str, name: &str) -> Result<(), ExportError> {
             "{kind} name '{name}' is empty or has spaces or special characters"
         )));
     }
-    if reserved.contains(&name) {
+    if RULE_KEYWORDS.contains(&name) {
         return Err(fail(format!(
             "{kind} name '{name}' is a keyword of the rule language"
         )));

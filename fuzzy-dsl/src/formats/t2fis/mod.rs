@@ -56,6 +56,7 @@ mod tests;
 use fuzzy_core::System;
 
 use crate::diagnostics::Diagnostic;
+use crate::formats::common::read_with;
 use crate::formats::ExportError;
 
 use reader::read_diagnosed;
@@ -79,7 +80,7 @@ pub fn read_with_warnings(
     source: &str,
     file_name: &str,
 ) -> Result<(System, Vec<Diagnostic>), crate::Error> {
-    read_diagnosed(source, file_name).map_err(|d| crate::Error::invalid(vec![d], source, file_name))
+    read_with(source, file_name, read_diagnosed)
 }
 
 /// Writes an interval type-2 Sugeno or Mamdani system as `.t2fis`.

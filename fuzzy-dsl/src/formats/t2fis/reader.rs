@@ -11,7 +11,8 @@ use crate::ast::Span;
 use crate::diagnostics::{did_you_mean, Diagnostic};
 use crate::formats::common::{diag, number, parse_number};
 use crate::formats::fis::{
-    decode_index, matlab_mf, reducer_of, snorm_of, tnorm_of, Entry, Ini, MfSpec, Section, MF_NAMES,
+    check_term, connection, decode_index, matlab_mf, reducer_of, snorm_of, term_indices, tnorm_of,
+    Entry, Ini, MfSpec, Section, MF_NAMES,
 };
 
 pub(super) fn read_diagnosed(
@@ -383,22 +384,8 @@ impl<'a> Reader<'_, 'a> {
             let (weight_text, rest) = rest.split_once(')').ok_or_else(bad)?;
             let connection_text = rest.trim().strip_prefix(':').ok_or_else(bad)?.trim();
             let (antecedent_text, consequent_text) = indices.split_once(',').ok_or_else(bad)?;
-            let parse_all = |part: &str| -> Result<Vec<(f64, Span)>, Diagnostic> {
-                part.split_whitespace()
-                    .map(|w| {
-                        parse_number(w)
-                            .map(|v| (v, line.span_of(w)))
-                            .ok_or_else(|| {
-                                self.err(
-                                    line.span_of(w),
-                                    format!("expected a term index, found '{w}'"),
-                                )
-                            })
-                    })
-                    .collect()
-            };
-            let antecedents = parse_all(antecedent_text)?;
-            let consequents = parse_all(consequent_text)?;
+            let antecedents = term_indices(line, antecedent_text, |span, m| self.err(span, m))?;
+            let consequents = term_indices(line, consequent_text, |span, m| self.err(span, m))?;
             if antecedents.len() != n_inputs {
                 return Err(self.err(
                     line.span(),
@@ -425,16 +412,8 @@ impl<'a> Reader<'_, 'a> {
                         "expected a weight in [0, 1]",
                     )
                 })?;
-            let is_or = match parse_number(connection_text) {
-                Some(1.0) => false,
-                Some(2.0) => true,
-                _ => {
-                    return Err(self.err(
-                        line.span_of(connection_text),
-                        "expected the connection 1 (and) or 2 (or)",
-                    ))
-                }
-            };
+            let is_or = connection(connection_text)
+                .map_err(|m| self.err(line.span_of(connection_text), m))?;
             let mut leaves = Vec::new();
             for (input_idx, &(code, span)) in antecedents.iter().enumerate() {
                 let (term, hedges) = decode_index(code).map_err(|m| self.err(span, m))?;
@@ -448,16 +427,8 @@ impl<'a> Reader<'_, 'a> {
                     ));
                 }
                 let variable = &system.inputs()[input_idx];
-                if term > variable.terms().len() {
-                    return Err(self.err(
-                        span,
-                        format!(
-                            "input '{}' has {} terms, no term {term}",
-                            variable.name(),
-                            variable.terms().len()
-                        ),
-                    ));
-                }
+                check_term("input", variable.name(), variable.terms().len(), term)
+                    .map_err(|m| self.err(span, m))?;
                 leaves.push(Antecedent::is_hedged(
                     InputId(input_idx),
                     TermId(term - 1),
@@ -478,16 +449,8 @@ impl<'a> Reader<'_, 'a> {
                     return Err(self.err(span, "conclusions cannot be negated"));
                 }
                 let variable = &system.outputs()[output_idx];
-                if term > variable.terms().len() {
-                    return Err(self.err(
-                        span,
-                        format!(
-                            "output '{}' has {} terms, no term {term}",
-                            variable.name(),
-                            variable.terms().len()
-                        ),
-                    ));
-                }
+                check_term("output", variable.name(), variable.terms().len(), term)
+                    .map_err(|m| self.err(span, m))?;
                 conclusions.push(Consequent::new(OutputId(output_idx), TermId(term - 1)));
             }
             if conclusions.is_empty() {
