@@ -1,5 +1,5 @@
 //! The words the language accepts for settings, norms, defuzzifiers, reducers, hedges
-//! and membership functions, with their aliases, and the lookups that read them.
+//! and membership functions, with their aliases, as tables of names (`formats::common`).
 
 use fuzzy_core::mf::Shape;
 use fuzzy_core::{
@@ -11,14 +11,14 @@ use crate::formats::common::{canonical, Names};
 
 /// Accepted words for each setting: the first of each group is the canonical name shown
 /// in messages, the others are aliases (MATLAB's and fuzzylite's names).
-pub(super) const TYPES: &[(&[&str], SystemType)] = &[
+pub(super) const TYPES: &Names<SystemType> = &[
     (&["type1", "t1"], SystemType::Type1),
     (
         &["interval2", "it2", "type2", "interval_type2"],
         SystemType::Interval2,
     ),
 ];
-pub(super) const TNORMS: &[(&[&str], TNorm)] = &[
+pub(super) const TNORMS: &Names<TNorm> = &[
     (&["min", "minimum"], TNorm::Minimum),
     (&["prod", "product", "algebraic_product"], TNorm::Product),
     (
@@ -30,7 +30,7 @@ pub(super) const TNORMS: &[(&[&str], TNorm)] = &[
     (&["hamacher", "hamacher_product"], TNorm::HamacherProduct),
     (&["nmin", "nilpotent_minimum"], TNorm::NilpotentMinimum),
 ];
-pub(super) const SNORMS: &[(&[&str], SNorm)] = &[
+pub(super) const SNORMS: &Names<SNorm> = &[
     (&["max", "maximum"], SNorm::Maximum),
     (
         &["probor", "probabilistic_sum", "algebraic_sum"],
@@ -44,7 +44,7 @@ pub(super) const SNORMS: &[(&[&str], SNorm)] = &[
     (&["nsum", "normalized_sum"], SNorm::NormalizedSum),
     (&["sum", "unbounded_sum"], SNorm::UnboundedSum),
 ];
-pub(super) const DEFUZZIFIERS: &[(&[&str], Defuzzifier)] = &[
+pub(super) const DEFUZZIFIERS: &Names<Defuzzifier> = &[
     (&["centroid", "coa"], Defuzzifier::Centroid),
     (&["bisector"], Defuzzifier::Bisector),
     (&["mom", "mean_of_maximum"], Defuzzifier::MeanOfMaximum),
@@ -63,7 +63,7 @@ pub(super) const DEFUZZIFIERS: &[(&[&str], Defuzzifier)] = &[
     (&["wtsum", "weighted_sum"], Defuzzifier::WeightedSum),
 ];
 /// Reducers without parameters; `bmm` takes arguments and is handled apart.
-pub(super) const REDUCERS: &[(&[&str], TypeReducer)] = &[
+pub(super) const REDUCERS: &Names<TypeReducer> = &[
     (&["km", "karnik_mendel"], TypeReducer::KarnikMendel),
     (&["ekm"], TypeReducer::Ekm),
     (&["wekm"], TypeReducer::Wekm),
@@ -75,20 +75,20 @@ pub(super) const REDUCERS: &[(&[&str], TypeReducer)] = &[
     (&["wm", "wu_mendel"], TypeReducer::WuMendel),
     (&["nt", "nie_tan"], TypeReducer::NieTan),
 ];
-pub(super) const OUT_OF_RANGE: &[(&[&str], OutOfRange)] = &[
+pub(super) const OUT_OF_RANGE: &Names<OutOfRange> = &[
     (&["as_is", "asis"], OutOfRange::AsIs),
     (&["clamp"], OutOfRange::Clamp),
     (&["error"], OutOfRange::Error),
 ];
-pub(super) const NAN_INPUT: &[(&[&str], NanInput)] = &[
+pub(super) const NAN_INPUT: &Names<NanInput> = &[
     (&["propagate"], NanInput::Propagate),
     (&["error"], NanInput::Error),
 ];
-pub(super) const BOOLS: &[(&[&str], bool)] = &[
+pub(super) const BOOLS: &Names<bool> = &[
     (&["true", "yes", "on"], true),
     (&["false", "no", "off"], false),
 ];
-pub(super) const HEDGES: &[(&[&str], Hedge)] = &[
+pub(super) const HEDGES: &Names<Hedge> = &[
     (&["not"], Hedge::Not),
     (&["very"], Hedge::Very),
     (&["somewhat"], Hedge::Somewhat),

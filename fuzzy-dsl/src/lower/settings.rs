@@ -205,7 +205,7 @@ impl Lowerer<'_> {
     /// `general`, `proportional`, `threshold(>= 0.1)`, `first(n, threshold)`,
     /// `last(n, threshold)`, `highest(n)`, `lowest(n)`.
     fn activation(&mut self, value: &Value) -> Option<Activation> {
-        const NAMES: &[(&[&str], ())] = &[
+        const NAMES: &Names<()> = &[
             (&["general"], ()),
             (&["proportional"], ()),
             (&["threshold"], ()),

@@ -112,6 +112,17 @@ impl<'a> Ini<'a> {
         self.sections.iter().find(|s| s.name == name)
     }
 
+    /// The section of input or output `idx` (1-based), `kind` being `Input` or `Output`.
+    pub fn variable_section(&self, kind: &str, idx: usize) -> Result<&Section<'a>, Diagnostic> {
+        let name = format!("{kind}{idx}");
+        self.section(&name).ok_or_else(|| {
+            self.err(
+                self.end(),
+                format!("missing section [{name}] (Num{kind}s says there are at least {idx})"),
+            )
+        })
+    }
+
     /// The end of the file, for "missing" errors.
     pub fn end(&self) -> Span {
         Span::new(self.source.len(), self.source.len())

@@ -137,7 +137,7 @@ impl<'a> Reader<'_, 'a> {
             },
         );
         for idx in 1..=n_inputs {
-            let section = self.variable_section("Input", idx)?;
+            let section = self.ini.variable_section("Input", idx)?;
             let (name, range, mfs) = self.variable(section)?;
             let mut input = Input::new(name, range.0, range.1);
             let specs: Vec<MfSpec<'_>> = mfs.iter().map(|e| ini.mf(e)).collect::<Result<_, _>>()?;
@@ -161,14 +161,14 @@ impl<'a> Reader<'_, 'a> {
             vars.push((input.as_str(), Var::Input(i)));
         }
         for idx in 1..=n_outputs {
-            let section = self.variable_section("Output", idx)?;
+            let section = self.ini.variable_section("Output", idx)?;
             vars.push((
                 ini.string(ini.require(section, "Name")?)?,
                 Var::Output(idx - 1),
             ));
         }
         for idx in 1..=n_outputs {
-            let section = self.variable_section("Output", idx)?;
+            let section = self.ini.variable_section("Output", idx)?;
             let output = self.output(section, &settings, n_inputs, type2, &vars)?;
             system
                 .add_output(output)
@@ -200,16 +200,6 @@ impl<'a> Reader<'_, 'a> {
         lookup(names, name).ok_or_else(|| {
             self.err(span, format!("unknown {key} '{name}'"))
                 .with_hint_opt(did_you_mean(name, canonical(names)))
-        })
-    }
-
-    fn variable_section(&self, kind: &str, idx: usize) -> Result<&Section<'a>, Diagnostic> {
-        let name = format!("{kind}{idx}");
-        self.ini.section(&name).ok_or_else(|| {
-            self.err(
-                self.ini.end(),
-                format!("missing section [{name}] (Num{kind}s says there are at least {idx})"),
-            )
         })
     }
 

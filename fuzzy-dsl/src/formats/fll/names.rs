@@ -4,7 +4,7 @@
 use fuzzy_core::rule::Comparison;
 use fuzzy_core::{Defuzzifier, Hedge, SNorm, Shape, TNorm};
 
-use crate::formats::common::{name_of, Names};
+use crate::formats::common::{lookup, name_of, Names};
 
 pub(crate) const TERM_NAMES: [&str; 20] = [
     "Triangle",
@@ -72,27 +72,22 @@ pub(crate) fn snorm_name(s: SNorm) -> &'static str {
     name_of(SNORM_NAMES, s).unwrap_or("Maximum")
 }
 
+/// fuzzylite's hedge names.
+pub(super) const HEDGE_NAMES: &Names<Hedge> = &[
+    (&["not"], Hedge::Not),
+    (&["very"], Hedge::Very),
+    (&["somewhat"], Hedge::Somewhat),
+    (&["extremely"], Hedge::Extremely),
+    (&["seldom"], Hedge::Seldom),
+    (&["any"], Hedge::Any),
+];
+
 pub(super) fn hedge_of(word: &str) -> Option<Hedge> {
-    match word {
-        "not" => Some(Hedge::Not),
-        "very" => Some(Hedge::Very),
-        "somewhat" => Some(Hedge::Somewhat),
-        "extremely" => Some(Hedge::Extremely),
-        "seldom" => Some(Hedge::Seldom),
-        "any" => Some(Hedge::Any),
-        _ => None,
-    }
+    lookup(HEDGE_NAMES, word)
 }
 
 pub(super) fn hedge_name(h: Hedge) -> &'static str {
-    match h {
-        Hedge::Not => "not",
-        Hedge::Very => "very",
-        Hedge::Somewhat => "somewhat",
-        Hedge::Extremely => "extremely",
-        Hedge::Seldom => "seldom",
-        Hedge::Any => "any",
-    }
+    name_of(HEDGE_NAMES, h).expect("HEDGE_NAMES names every hedge (tested)")
 }
 
 pub(super) fn comparison_of(op: &str) -> Option<Comparison> {
@@ -273,4 +268,16 @@ pub(crate) fn shape_to_fll(shape: &Shape) -> Option<(&'static str, Vec<f64>)> {
         Shape::Constant { value } => ("Constant", vec![value]),
         _ => return None,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_hedge_has_a_name() {
+        for h in Hedge::ALL {
+            assert_eq!(hedge_of(hedge_name(h)), Some(h));
+        }
+    }
 }

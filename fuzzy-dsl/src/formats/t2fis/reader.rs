@@ -111,7 +111,7 @@ impl<'a> Reader<'_, 'a> {
 
         let mut system = System::new(name, SystemType::Interval2);
         for idx in 1..=n_inputs {
-            let section = self.section("Input", idx)?;
+            let section = self.ini.variable_section("Input", idx)?;
             let (name, (min, max), pairs) = self.variable(section, true)?;
             let mut input = Input::new(name, min, max);
             for (upper, lower) in pairs {
@@ -124,7 +124,7 @@ impl<'a> Reader<'_, 'a> {
                 .map_err(|e| self.err(section.header.span(), format!("input {idx}: {e}")))?;
         }
         for idx in 1..=n_outputs {
-            let section = self.section("Output", idx)?;
+            let section = self.ini.variable_section("Output", idx)?;
             let (name, (min, max), pairs) = self.variable(section, !sugeno)?;
             let mut output = if sugeno {
                 let mut o = Output::sugeno(name, min, max);
@@ -175,16 +175,6 @@ impl<'a> Reader<'_, 'a> {
             .add_block(block)
             .map_err(|e| self.err(first_rule, e.to_string()))?;
         Ok(system)
-    }
-
-    fn section(&self, kind: &str, idx: usize) -> Result<&Section<'a>, Diagnostic> {
-        let name = format!("{kind}{idx}");
-        self.ini.section(&name).ok_or_else(|| {
-            self.err(
-                self.ini.end(),
-                format!("missing section [{name}] (Num{kind}s says there are at least {idx})"),
-            )
-        })
     }
 
     /// Name, range and MF entries: `(MFkU, Some(MFkL))` pairs, or `(MFk, None)` singles.
