@@ -37,6 +37,7 @@ mod ini;
 mod names;
 mod reader;
 mod rule_index;
+mod rules;
 mod writer;
 
 #[cfg(test)]
