@@ -1,5 +1,14 @@
-use super::*;
-use fuzzy_core::{Antecedent, Hedge, InputId, OutputId, RuleBlock, TermId};
+//! Unit tests of the `.fcl` reader and writer.
+
+use fuzzy_core::{
+    Activation, Antecedent, Defuzzifier, Hedge, InputId, Integration, NoFire, OutputId, OutputSet,
+    RuleBlock, SNorm, SamplePoints, Shape, System, TNorm, TermId,
+};
+
+use crate::diagnostics::Diagnostic;
+use crate::formats::fll::{self, GENERAL};
+
+use super::{read, write, write_closest};
 
 /// `system` with its rule blocks edited.
 fn with_blocks(system: &System, edit: impl Fn(&mut RuleBlock)) -> System {
