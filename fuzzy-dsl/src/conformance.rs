@@ -8,8 +8,8 @@
 //! fuzzylite integrates); `.fis` systems as MATLAB would (101 points with both ends), so
 //! fuzzylite-recorded Mamdani outputs are expected to differ by the quadrature error.
 
-// A `Diagnostic` is large, but errors are the cold path and the brief asks for one per
-// import error; boxing it would only complicate every caller.
+// A `Diagnostic` is large, but errors are the cold path: boxing it would only complicate
+// every caller.
 #![allow(clippy::result_large_err)]
 
 use std::fmt;

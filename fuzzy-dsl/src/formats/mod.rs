@@ -6,8 +6,8 @@
 //! per-format modules ([`crate::fis`], [`crate::fll`], [`crate::fcl`], [`crate::t2fis`],
 //! [`json`]) work on strings.
 
-// A `Diagnostic` is large, but errors are the cold path and the brief asks for one per
-// import error; boxing it would only complicate every caller.
+// A `Diagnostic` is large, but errors are the cold path: boxing it would only complicate
+// every caller.
 #![allow(clippy::result_large_err)]
 
 pub mod fcl;

@@ -29,8 +29,8 @@
 //! with scale and lag optional (defaults 1 and 0.2, MATLAB's defaults), and the key names
 //! `TypeReductionMethod`. Lower functions are built with [`IntervalMf::scaled`].
 
-// A `Diagnostic` is large, but errors are the cold path and the brief asks for one per
-// import error; boxing it would only complicate every caller.
+// A `Diagnostic` is large, but errors are the cold path: boxing it would only complicate
+// every caller.
 #![allow(clippy::result_large_err)]
 
 mod ini;

@@ -52,8 +52,8 @@
 //! numbers than fuzzylite), disabled variables, and hedges other than `not` on inlined
 //! propositions.
 
-// A `Diagnostic` is large, but errors are the cold path and the brief asks for one per
-// import error; boxing it would only complicate every caller.
+// A `Diagnostic` is large, but errors are the cold path: boxing it would only complicate
+// every caller.
 #![allow(clippy::result_large_err)]
 
 mod build;

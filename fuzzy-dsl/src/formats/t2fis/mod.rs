@@ -43,8 +43,8 @@
 //!
 //! Not supported (a diagnostic at the term): interval constants written high end first.
 
-// A `Diagnostic` is large, but errors are the cold path and the brief asks for one per
-// import error; boxing it would only complicate every caller.
+// A `Diagnostic` is large, but errors are the cold path: boxing it would only complicate
+// every caller.
 #![allow(clippy::result_large_err)]
 
 mod reader;
