@@ -21,16 +21,10 @@ use fuzzy_toolkit::cli::codegen::verify::{self, Unit};
 const POINTS: usize = 10_000;
 
 /// Systems the generator refuses today, with the feature its error names.
-const KNOWN_GAPS: &[(&str, &str)] = &[
-    (
-        "fuzzylite/takagi-sugeno/approximation.fis",
-        "formula consequents",
-    ),
-    (
-        "fuzzylite/takagi-sugeno/approximation.fll",
-        "no-fire policy 'previous'",
-    ),
-];
+const KNOWN_GAPS: &[(&str, &str)] = &[(
+    "fuzzylite/takagi-sugeno/approximation.fis",
+    "formula consequents",
+)];
 
 /// Systems whose f32 code exceeds the share of rounding decisions, and why.
 const KNOWN_F32_GAPS: &[(&str, &str)] = &[
@@ -108,7 +102,7 @@ fn load_all() -> (Vec<Loaded>, Vec<(String, String)>) {
 
 /// Generates, builds and compares every system in one language and precision; returns the
 /// per-system reports.
-fn run(lang: Lang, float: Float, systems: &[Loaded]) -> Vec<verify::Report> {
+fn run(lang: Lang, float: Float, systems: &[Loaded], n_points: usize) -> Vec<verify::Report> {
     let generated: Vec<Generated> = systems
         .iter()
         .enumerate()
@@ -136,7 +130,7 @@ fn run(lang: Lang, float: Float, systems: &[Loaded]) -> Vec<verify::Report> {
         .iter()
         .enumerate()
         .map(|(i, s)| {
-            let points = verify::points(&s.system, POINTS, 1000 + i as u64, float);
+            let points = verify::points(&s.system, n_points, 1000 + i as u64, float);
             let expected = verify::engine(&s.system, None, &points, float).expect("compiles");
             let got = verify::run(&program, &dir, i, &points, s.system.outputs().len())
                 .unwrap_or_else(|e| panic!("{}: {e}", s.name));
@@ -177,7 +171,7 @@ fn generated_code_matches_the_engine() {
         (Lang::Rust, Float::F64),
         (Lang::Rust, Float::F32),
     ] {
-        let reports = run(lang, float, &systems);
+        let reports = run(lang, float, &systems, POINTS);
         let mut largest: (f64, &str) = (0.0, "");
         let mut identical = 0;
         let mut values = 0;
@@ -221,6 +215,115 @@ fn generated_code_matches_the_engine() {
     println!("supported {} of {total} systems", systems.len());
     for line in &summary {
         println!("{line}");
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Points per system, reducer and precision in [`every_reducer_matches_the_engine`].
+const REDUCER_POINTS: usize = 3_000;
+
+/// Every IT2 system of the corpora and controllers under every type reducer the engine has
+/// (`TypeReducer::ALL`, with BMM and LBMM at their own weights too), in both languages and
+/// precisions, on `REDUCER_POINTS` seeded points each: f64 within `F64_BOUND` (bit for bit
+/// here), f32 within `F32_BOUND` but for at most `F32_DECISIONS` of the values.
+#[test]
+fn every_reducer_matches_the_engine() {
+    let (systems, _) = load_all();
+    let mut variants = Vec::new();
+    for s in systems
+        .iter()
+        .filter(|s| s.system.kind() == fuzzy_core::system::SystemType::Interval2)
+    {
+        for reducer in fuzzy_core::TypeReducer::ALL.into_iter().chain([
+            fuzzy_core::TypeReducer::bmm(0.3),
+            fuzzy_core::TypeReducer::lbmm(0.7),
+        ]) {
+            let mut system = s.system.clone();
+            system.set_reducer(reducer);
+            variants.push(Loaded {
+                name: format!("{} --reducer {}", s.name, reducer.name()),
+                system,
+            });
+        }
+    }
+    assert!(variants.len() >= 14 * 14, "{} variants", variants.len());
+    let mut failures = Vec::new();
+    for (lang, float) in [
+        (Lang::C, Float::F64),
+        (Lang::C, Float::F32),
+        (Lang::Rust, Float::F64),
+        (Lang::Rust, Float::F32),
+    ] {
+        let reports = run(lang, float, &variants, REDUCER_POINTS);
+        let (mut largest, mut identical, mut values) = (0.0f64, 0, 0);
+        for (s, report) in variants.iter().zip(&reports) {
+            if !report.within_bound(float) {
+                failures.push(format!(
+                    "{lang:?} {float:?} {}: {}",
+                    s.name,
+                    report.summary(float)
+                ));
+            }
+            largest = largest.max(report.max_diff);
+            identical += report.n_identical;
+            values += report.n_values;
+        }
+        println!(
+            "{lang:?} {float:?}: {} IT2 system-reducer pairs x {REDUCER_POINTS} points, \
+             {identical} of {values} values bit for bit, largest difference {largest:e}",
+            variants.len()
+        );
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The activation methods and the stateful no-fire policy on the shipped FPD controllers
+/// (no corpus system ranks or counts rules): each setting added to the system block, both
+/// languages and precisions, 10,000 points each. With `default = previous` the points run
+/// in one stream through one state, as through one engine `Scratch`.
+#[test]
+fn activations_and_previous_match_the_engine() {
+    let mut variants = Vec::new();
+    for file in ["t1_fpd.fz", "it2_fpd.fz"] {
+        let path = root().join("quad-demo/controllers").join(file);
+        let source = std::fs::read_to_string(&path).expect("shipped controller");
+        for setting in [
+            "activation = first(3, 0.2)",
+            "activation = last(2, 0.1)",
+            "activation = highest(3)",
+            "activation = lowest(2)",
+            "activation = proportional",
+            "activation = threshold(> 0.3)",
+            "activation = threshold(> 0.4)\n  default = previous",
+            "activation = highest(1)\n  default = previous\n  lock_range = true",
+        ] {
+            let text = source.replacen("\n  type", &format!("\n  {setting}\n  type"), 1);
+            let system = fuzzy_dsl::load_str(&text, file, &[])
+                .unwrap_or_else(|e| panic!("{file} with {setting}: {e}"));
+            variants.push(Loaded {
+                name: format!("{file} with {}", setting.replace('\n', ";")),
+                system,
+            });
+        }
+    }
+    let mut failures = Vec::new();
+    for (lang, float) in [
+        (Lang::C, Float::F64),
+        (Lang::C, Float::F32),
+        (Lang::Rust, Float::F64),
+        (Lang::Rust, Float::F32),
+    ] {
+        let reports = run(lang, float, &variants, POINTS);
+        for (s, report) in variants.iter().zip(&reports) {
+            let f64_exact = float == Float::F32 || report.n_identical == report.n_values;
+            if !report.within_bound(float) || !f64_exact {
+                failures.push(format!(
+                    "{lang:?} {float:?} {}: {}",
+                    s.name,
+                    report.summary(float)
+                ));
+            }
+        }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

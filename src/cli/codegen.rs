@@ -450,7 +450,9 @@ pub mod verify {
 
     /// Writes and compiles one program running every unit: `PROGRAM INDEX IN OUT` reads
     /// little-endian f64 rows of unit INDEX's inputs from IN and writes its outputs as f64
-    /// to OUT. C through `cc -std=c99 -O2`, Rust through `rustc -O` with a `libm` crate of
+    /// to OUT, evaluated point by point through `eval` (one state for the whole stream, for
+    /// stateful code); the same points through `eval_batch` over columns must give the same
+    /// bits, else the program fails. C through `cc -std=c99 -O2`, Rust through `rustc -O` with a `libm` crate of
     /// std's functions (the engine's, so that f64 compares bit for bit).
     ///
     /// # Errors
@@ -479,21 +481,47 @@ pub mod verify {
                 } else {
                     "float"
                 };
-                let mut main = String::from("#include <stdio.h>\n#include <stdlib.h>\n");
+                let mut main =
+                    String::from("#include <stdio.h>\n#include <stdlib.h>\n#include <string.h>\n");
                 for unit in units {
                     let _ = writeln!(main, "#include \"{}.h\"", unit.generated.name);
+                }
+                // Each unit through `eval` point by point and through `eval_batch` over
+                // columns, with a fresh state each (stateful systems).
+                for (i, unit) in units.iter().enumerate() {
+                    let name = &unit.generated.name;
+                    if unit.generated.stateful {
+                        let _ = write!(
+                            main,
+                            "static void u{i}_eval(const {t} *x, {t} *y) {{\n\
+                             static {name}_state s; static int ready = 0;\n\
+                             if (!ready) {{ {name}_state_init(&s); ready = 1; }}\n\
+                             {name}_eval(&s, x, y);\n}}\n\
+                             static void u{i}_batch(size_t n, const {t} *const *in, {t} *const *out) {{\n\
+                             {name}_state s; {name}_state_init(&s);\n\
+                             {name}_eval_batch(&s, n, in, out);\n}}\n"
+                        );
+                    } else {
+                        let _ = write!(
+                            main,
+                            "static void u{i}_eval(const {t} *x, {t} *y) {{ {name}_eval(x, y); }}\n\
+                             static void u{i}_batch(size_t n, const {t} *const *in, {t} *const *out) {{\n\
+                             {name}_eval_batch(n, in, out);\n}}\n"
+                        );
+                    }
                 }
                 let _ = write!(
                     main,
                     "typedef void (*eval_fn)(const {t} *, {t} *);\n\
-                     struct unit {{ eval_fn eval; size_t n_in, n_out; }};\n\
+                     typedef void (*batch_fn)(size_t, const {t} *const *, {t} *const *);\n\
+                     struct unit {{ eval_fn eval; batch_fn batch; size_t n_in, n_out; }};\n\
                      static const struct unit units[] = {{\n"
                 );
-                for unit in units {
+                for (i, unit) in units.iter().enumerate() {
                     let _ = writeln!(
                         main,
-                        "    {{ {}_eval, {}, {} }},",
-                        unit.generated.name, unit.n_inputs, unit.n_outputs
+                        "    {{ u{i}_eval, u{i}_batch, {}, {} }},",
+                        unit.n_inputs, unit.n_outputs
                     );
                 }
                 let _ = write!(
@@ -504,14 +532,34 @@ pub mod verify {
                      const struct unit *u = &units[atoi(argv[1])];\n\
                      FILE *in = fopen(argv[2], \"rb\"), *out = fopen(argv[3], \"wb\");\n\
                      if (!in || !out) return 3;\n\
+                     size_t cap = 1024, n = 0;\n\
+                     {t} *xs = malloc(cap * u->n_in * sizeof({t})), *ys = malloc(cap * u->n_out * sizeof({t}));\n\
                      double row[64]; {t} x[64], y[64]; double z[64];\n\
                      while (fread(row, sizeof(double), u->n_in, in) == u->n_in) {{\n\
+                     if (n == cap) {{ cap *= 2; xs = realloc(xs, cap * u->n_in * sizeof({t})); ys = realloc(ys, cap * u->n_out * sizeof({t})); }}\n\
                      for (size_t i = 0; i < u->n_in; i++) x[i] = ({t})row[i];\n\
                      u->eval(x, y);\n\
                      for (size_t k = 0; k < u->n_out; k++) z[k] = (double)y[k];\n\
                      fwrite(z, sizeof(double), u->n_out, out);\n\
+                     memcpy(xs + n * u->n_in, x, u->n_in * sizeof({t}));\n\
+                     memcpy(ys + n * u->n_out, y, u->n_out * sizeof({t}));\n\
+                     n++;\n\
                      }}\n\
-                     fclose(in); fclose(out); return 0;\n}}\n"
+                     fclose(in); fclose(out);\n\
+                     {t} *cin[64], *cout[64];\n\
+                     for (size_t i = 0; i < u->n_in; i++) {{\n\
+                     cin[i] = malloc((n + 1) * sizeof({t}));\n\
+                     for (size_t j = 0; j < n; j++) cin[i][j] = xs[j * u->n_in + i];\n\
+                     }}\n\
+                     for (size_t k = 0; k < u->n_out; k++) cout[k] = malloc((n + 1) * sizeof({t}));\n\
+                     u->batch(n, (const {t} *const *)cin, cout);\n\
+                     for (size_t j = 0; j < n; j++)\n\
+                     for (size_t k = 0; k < u->n_out; k++)\n\
+                     if (memcmp(&cout[k][j], &ys[j * u->n_out + k], sizeof({t})) != 0) {{\n\
+                     fprintf(stderr, \"eval_batch differs from eval at point %zu output %zu\\n\", j, k);\n\
+                     return 4;\n\
+                     }}\n\
+                     return 0;\n}}\n"
                 );
                 let main_path = write("harness_main.c", &main)?;
                 let mut cc = Command::new("cc");
@@ -584,12 +632,32 @@ pub mod verify {
                 let _ = write!(
                     main,
                     "use std::io::{{Read, Write}};\n\
-                     fn run<const N: usize, const M: usize>(f: fn(&[{t}; N]) -> [{t}; M], input: &[u8], out: &mut Vec<u8>) {{\n\
+                     fn run<const N: usize, const M: usize>(\n\
+                     mut f: impl FnMut(&[{t}; N]) -> [{t}; M],\n\
+                     mut batch: impl FnMut(&[&[{t}]; N], &mut [&mut [{t}]; M]),\n\
+                     input: &[u8], out: &mut Vec<u8>) {{\n\
+                     let mut columns: Vec<Vec<{t}>> = vec![Vec::new(); N];\n\
+                     let mut ys: Vec<[{t}; M]> = Vec::new();\n\
                      for row in input.chunks_exact(8 * N) {{\n\
                      let mut x = [0.0 as {t}; N];\n\
-                     for i in 0..N {{ x[i] = f64::from_le_bytes(row[8 * i..8 * i + 8].try_into().unwrap()) as {t}; }}\n\
-                     for y in f(&x) {{ out.extend_from_slice(&(y as f64).to_le_bytes()); }}\n\
-                     }}\n}}\n\
+                     for i in 0..N {{ x[i] = f64::from_le_bytes(row[8 * i..8 * i + 8].try_into().unwrap()) as {t}; columns[i].push(x[i]); }}\n\
+                     let y = f(&x);\n\
+                     for v in y {{ out.extend_from_slice(&(v as f64).to_le_bytes()); }}\n\
+                     ys.push(y);\n\
+                     }}\n\
+                     let n = ys.len();\n\
+                     let mut results: Vec<Vec<{t}>> = vec![vec![0.0 as {t}; n]; M];\n\
+                     {{\n\
+                     let ins: [&[{t}]; N] = std::array::from_fn(|i| columns[i].as_slice());\n\
+                     let mut it = results.iter_mut();\n\
+                     let mut outs: [&mut [{t}]; M] = std::array::from_fn(|_| it.next().unwrap().as_mut_slice());\n\
+                     batch(&ins, &mut outs);\n\
+                     }}\n\
+                     for j in 0..n {{ for k in 0..M {{ if results[k][j].to_bits() != ys[j][k].to_bits() {{\n\
+                     eprintln!(\"eval_batch differs from eval at point {{j}} output {{k}}\");\n\
+                     std::process::exit(4);\n\
+                     }} }} }}\n\
+                     }}\n\
                      fn main() {{\n\
                      let args: Vec<String> = std::env::args().collect();\n\
                      let mut input = Vec::new();\n\
@@ -597,8 +665,19 @@ pub mod verify {
                      let mut out = Vec::new();\n\
                      match args[1].parse::<usize>().unwrap() {{\n"
                 );
-                for i in 0..units.len() {
-                    let _ = writeln!(main, "{i} => run(unit{i}::eval, &input, &mut out),");
+                for (i, unit) in units.iter().enumerate() {
+                    if unit.generated.stateful {
+                        let _ = writeln!(
+                            main,
+                            "{i} => {{ let (mut s, mut b) = (unit{i}::State::new(), unit{i}::State::new()); \
+                             run(|x| unit{i}::eval(&mut s, x), |x, y| unit{i}::eval_batch(&mut b, x, y), &input, &mut out) }}"
+                        );
+                    } else {
+                        let _ = writeln!(
+                            main,
+                            "{i} => run(unit{i}::eval, unit{i}::eval_batch, &input, &mut out),"
+                        );
+                    }
                 }
                 let _ = write!(
                     main,

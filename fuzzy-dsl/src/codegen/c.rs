@@ -1,6 +1,6 @@
 //! C99 spelling of the generated code, and the layout of `NAME.h` and `NAME.c`.
 
-use super::syntax::{Param, Syntax};
+use super::syntax::{bounds, names, Param, Syntax, Variable};
 use super::{Float, Interface};
 use std::fmt::Write as _;
 
@@ -78,15 +78,6 @@ impl Syntax for C {
         text
     }
 
-    fn count_table(&self, name: &str, values: &[usize]) -> String {
-        let list: Vec<String> = values.iter().map(|v| v.to_string()).collect();
-        format!(
-            "static const size_t {name}[{}] = {{{}}};\n",
-            values.len(),
-            list.join(", ")
-        )
-    }
-
     fn if_open(&self, cond: &str) -> String {
         format!("if ({cond}) {{")
     }
@@ -151,6 +142,10 @@ impl Syntax for C {
         name.to_string()
     }
 
+    fn previous(&self, k: usize) -> String {
+        format!("state->previous[{k}]")
+    }
+
     fn refuse(&self) -> String {
         "refuse(out); return;".to_string()
     }
@@ -168,21 +163,31 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
         inputs,
         outputs,
         uses_math,
+        stateful,
     } = interface;
     let t = C.float_type(*float);
     let upper = name.to_ascii_uppercase();
     let (n_in, n_out) = (inputs.len(), outputs.len());
-    let names = |vars: &[(String, f64, f64)]| -> String {
-        vars.iter()
-            .map(|(n, _, _)| format!("\"{}\"", escape(n)))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let bounds = |vars: &[(String, f64, f64)], pick: fn(&(String, f64, f64)) -> f64| -> String {
-        vars.iter()
-            .map(|v| super::syntax::number(&C, *float, pick(v)))
-            .collect::<Vec<_>>()
-            .join(", ")
+    let names = |vars: &[Variable]| names(vars, |n| format!("\"{}\"", escape(n)));
+    let (state_param, state_arg, state_decl, state_def) = if *stateful {
+        (
+            format!("{name}_state *state, "),
+            "state, ",
+            format!(
+                "/* The state between calls: the previous outputs, which the no-fire policy\n   \
+                 'previous' reads. */\n\
+                 typedef struct {{ {t} previous[{upper}_OUTPUTS]; }} {name}_state;\n\n\
+                 /* Resets a state: no previous output yet (NaN). */\n\
+                 void {name}_state_init({name}_state *state);\n\n"
+            ),
+            format!(
+                "void {name}_state_init({name}_state *state) {{\n    \
+                 for (size_t k = 0; k < {upper}_OUTPUTS; k++) state->previous[k] = {};\n}}\n\n",
+                C.nan(*float)
+            ),
+        )
+    } else {
+        (String::new(), "", String::new(), String::new())
     };
     let mut h = String::new();
     let _ = write!(
@@ -197,10 +202,11 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
          extern const char *const {name}_output_names[{upper}_OUTPUTS];\n\
          extern const {t} {name}_output_min[{upper}_OUTPUTS];\n\
          extern const {t} {name}_output_max[{upper}_OUTPUTS];\n\n\
+         {state_decl}\
          /* One point: in[i] is input i, out[k] receives output k. */\n\
-         void {name}_eval(const {t} in[{upper}_INPUTS], {t} out[{upper}_OUTPUTS]);\n\n\
+         void {name}_eval({state_param}const {t} in[{upper}_INPUTS], {t} out[{upper}_OUTPUTS]);\n\n\
          /* n points by columns: in[i][j] is input i of point j, out[k][j] receives output k. */\n\
-         void {name}_eval_batch(size_t n, const {t} *const in[], {t} *const out[]);\n\n\
+         void {name}_eval_batch({state_param}size_t n, const {t} *const in[], {t} *const out[]);\n\n\
          #ifdef __cplusplus\n}}\n#endif\n\n#endif\n"
     );
     let mut c = String::new();
@@ -209,6 +215,7 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
     } else {
         "#include <math.h> /* NAN and INFINITY only: no libm call */\n"
     };
+    let bounds = |vars: &[Variable], pick: fn(&Variable) -> f64| bounds(&C, *float, vars, pick);
     let _ = write!(
         c,
         "{header}\n{math}#include <stddef.h>\n#include \"{name}.h\"\n\n\
@@ -218,15 +225,16 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
          const char *const {name}_output_names[{upper}_OUTPUTS] = {{{}}};\n\
          const {t} {name}_output_min[{upper}_OUTPUTS] = {{{}}};\n\
          const {t} {name}_output_max[{upper}_OUTPUTS] = {{{}}};\n\n\
+         {state_def}\
          static void refuse({t} out[{upper}_OUTPUTS]) {{\n    \
          for (size_t k = 0; k < {upper}_OUTPUTS; k++) out[k] = {};\n}}\n\n\
          {helpers}{tables}\
-         void {name}_eval(const {t} in[{upper}_INPUTS], {t} out[{upper}_OUTPUTS]) {{\n{body}}}\n\n\
-         void {name}_eval_batch(size_t n, const {t} *const in[], {t} *const out[]) {{\n    \
+         void {name}_eval({state_param}const {t} in[{upper}_INPUTS], {t} out[{upper}_OUTPUTS]) {{\n{body}}}\n\n\
+         void {name}_eval_batch({state_param}size_t n, const {t} *const in[], {t} *const out[]) {{\n    \
          for (size_t j = 0; j < n; j++) {{\n        \
          {t} x[{upper}_INPUTS];\n        {t} y[{upper}_OUTPUTS];\n        \
          for (size_t i = 0; i < {upper}_INPUTS; i++) x[i] = in[i][j];\n        \
-         {name}_eval(x, y);\n        \
+         {name}_eval({state_arg}x, y);\n        \
          for (size_t k = 0; k < {upper}_OUTPUTS; k++) out[k][j] = y[k];\n    }}\n}}\n",
         names(inputs),
         bounds(inputs, |v| v.1),

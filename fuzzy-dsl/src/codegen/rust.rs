@@ -1,7 +1,7 @@
 //! Rust spelling of the generated code (`#![no_std]`-compatible, `libm` for the elementary
 //! functions), and the layout of `NAME.rs`.
 
-use super::syntax::{Param, Syntax};
+use super::syntax::{bounds, names, Param, Syntax, Variable};
 use super::{Float, Interface};
 use std::fmt::Write as _;
 
@@ -77,15 +77,6 @@ impl Syntax for Rust {
         text
     }
 
-    fn count_table(&self, name: &str, values: &[usize]) -> String {
-        let list: Vec<String> = values.iter().map(|v| v.to_string()).collect();
-        format!(
-            "static {name}: [usize; {}] = [{}];\n",
-            values.len(),
-            list.join(", ")
-        )
-    }
-
     fn if_open(&self, cond: &str) -> String {
         format!("if {cond} {{")
     }
@@ -150,6 +141,10 @@ impl Syntax for Rust {
         format!("&{name}")
     }
 
+    fn previous(&self, k: usize) -> String {
+        format!("state.previous[{k}]")
+    }
+
     fn refuse(&self) -> String {
         "return [NAN; OUTPUTS];".to_string()
     }
@@ -167,21 +162,31 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
         inputs,
         outputs,
         uses_math: _,
+        stateful,
     } = interface;
     let t = Rust.float_type(*float);
-    let names = |vars: &[(String, f64, f64)]| -> String {
-        vars.iter()
-            .map(|(n, _, _)| format!("{n:?}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let bounds = |vars: &[(String, f64, f64)], pick: fn(&(String, f64, f64)) -> f64| -> String {
-        vars.iter()
-            .map(|v| super::syntax::number(&Rust, *float, pick(v)))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
+    let names = |vars: &[Variable]| names(vars, |n| format!("{n:?}"));
+    let bounds = |vars: &[Variable], pick: fn(&Variable) -> f64| bounds(&Rust, *float, vars, pick);
     let (n_in, n_out) = (inputs.len(), outputs.len());
+    let (state_param, state_arg, state_decl) = if *stateful {
+        (
+            "state: &mut State, ",
+            "state, ",
+            format!(
+                "/// The state between calls: the previous outputs, which the no-fire policy\n\
+                 /// 'previous' reads. One state per stream of points.\n\
+                 #[derive(Clone, Copy, Debug)]\n\
+                 pub struct State {{\n    previous: [{t}; OUTPUTS],\n}}\n\n\
+                 impl State {{\n    \
+                 /// A fresh state: no previous output yet (NaN).\n    \
+                 #[must_use]\n    \
+                 pub const fn new() -> Self {{\n        State {{ previous: [NAN; OUTPUTS] }}\n    }}\n}}\n\n\
+                 impl Default for State {{\n    fn default() -> Self {{\n        State::new()\n    }}\n}}\n\n"
+            ),
+        )
+    } else {
+        ("", "", String::new())
+    };
     let mut text = String::new();
     let _ = write!(
         text,
@@ -200,11 +205,25 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
          /// Output ranges.\npub const OUTPUT_MIN: [{t}; OUTPUTS] = [{}];\n\
          pub const OUTPUT_MAX: [{t}; OUTPUTS] = [{}];\n\n\
          const NAN: {t} = {t}::NAN;\n\n\
+         {state_decl}\
          {helpers}{tables}\
          /// Evaluates one point: `input[i]` is input `i`; output `k` is element `k`.\n\
          #[must_use]\n\
-         pub fn eval(input: &[{t}; INPUTS]) -> [{t}; OUTPUTS] {{\n    \
-         let mut out: [{t}; OUTPUTS] = [0.0; OUTPUTS];\n{body}    out\n}}\n",
+         pub fn eval({state_param}input: &[{t}; INPUTS]) -> [{t}; OUTPUTS] {{\n    \
+         let mut out: [{t}; OUTPUTS] = [0.0; OUTPUTS];\n{body}    out\n}}\n\n\
+         /// Evaluates points by columns: `input[i][j]` is input `i` of point `j`, and\n\
+         /// `output[k][j]` receives output `k`. Evaluates as many points as the shortest\n\
+         /// column holds, in order.\n\
+         pub fn eval_batch({state_param}input: &[&[{t}]; INPUTS], output: &mut [&mut [{t}]; OUTPUTS]) {{\n    \
+         let mut n = usize::MAX;\n    \
+         for column in input.iter() {{\n        n = n.min(column.len());\n    }}\n    \
+         for column in output.iter() {{\n        n = n.min(column.len());\n    }}\n    \
+         if n == usize::MAX {{\n        return;\n    }}\n    \
+         for j in 0..n {{\n        \
+         let mut x: [{t}; INPUTS] = [0.0; INPUTS];\n        \
+         for i in 0..INPUTS {{\n            x[i] = input[i][j];\n        }}\n        \
+         let y = eval({state_arg}&x);\n        \
+         for k in 0..OUTPUTS {{\n            output[k][j] = y[k];\n        }}\n    }}\n}}\n",
         names(inputs),
         bounds(inputs, |v| v.1),
         bounds(inputs, |v| v.2),

@@ -38,8 +38,6 @@ pub(crate) trait Syntax {
     fn declare_count_array(&self, name: &str, n: usize) -> String;
     /// A constant table of numbers at file scope.
     fn table(&self, name: &str, values: &[String], float: Float) -> String;
-    /// A constant table of counts at file scope.
-    fn count_table(&self, name: &str, values: &[usize]) -> String;
     /// `if (cond) {`, `} else if (cond) {`, `} else {`.
     fn if_open(&self, cond: &str) -> String;
     fn else_if(&self, cond: &str) -> String;
@@ -69,6 +67,8 @@ pub(crate) trait Syntax {
     fn slice_arg(&self, name: &str) -> String;
     /// Leaves `eval` with every output NaN.
     fn refuse(&self) -> String;
+    /// The previous value of output `k`, in the state argument of a stateful `eval`.
+    fn previous(&self, k: usize) -> String;
 }
 
 /// Writes indented lines through a [`Syntax`].
@@ -249,4 +249,28 @@ pub(crate) fn number(syntax: &dyn Syntax, float: Float, value: f64) -> String {
     } else {
         body
     }
+}
+
+/// An input or output of the generated interface: `(name, min, max)`.
+pub(crate) type Variable = (String, f64, f64);
+
+/// The variables' names as a list of literals, each quoted by `quote`.
+pub(crate) fn names(vars: &[Variable], quote: impl Fn(&str) -> String) -> String {
+    vars.iter()
+        .map(|(n, _, _)| quote(n))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// One bound of each variable (`pick`) as a list of literals of `float`.
+pub(crate) fn bounds(
+    syntax: &dyn Syntax,
+    float: Float,
+    vars: &[Variable],
+    pick: fn(&Variable) -> f64,
+) -> String {
+    vars.iter()
+        .map(|v| number(syntax, float, pick(v)))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
