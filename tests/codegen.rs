@@ -21,10 +21,16 @@ use fuzzy_toolkit::cli::codegen::verify::{self, Unit};
 const POINTS: usize = 10_000;
 
 /// Systems the generator refuses today, with the feature its error names.
-const KNOWN_GAPS: &[(&str, &str)] = &[(
-    "fuzzylite/takagi-sugeno/approximation.fis",
-    "formula consequents",
-)];
+const KNOWN_GAPS: &[(&str, &str)] = &[
+    (
+        "fuzzylite/takagi-sugeno/approximation.fis",
+        "formula consequents",
+    ),
+    (
+        "fuzzylite/takagi-sugeno/approximation.fll",
+        "formula consequents",
+    ),
+];
 
 /// Systems whose f32 code exceeds the share of rounding decisions, and why.
 const KNOWN_F32_GAPS: &[(&str, &str)] = &[
@@ -297,6 +303,10 @@ fn activations_and_previous_match_the_engine() {
             "activation = threshold(> 0.4)\n  default = previous",
             "activation = highest(1)\n  default = previous\n  lock_range = true",
         ] {
+            if file.starts_with("it2") && setting.contains("proportional") {
+                // Proportional activation is type-1 only (refused when the file is read).
+                continue;
+            }
             let text = source.replacen("\n  type", &format!("\n  {setting}\n  type"), 1);
             let system = fuzzy_dsl::load_str(&text, file, &[])
                 .unwrap_or_else(|e| panic!("{file} with {setting}: {e}"));

@@ -353,8 +353,8 @@ impl<'a> Gen<'a> {
                 self.body.close();
                 ends.push([c, lo, hi]);
             } else {
-                self.body.count(&m, &n.to_string(), false);
                 if side == 0 {
+                    self.body.count(&m, &n.to_string(), false);
                     self.body.for_("j", "0", &n.to_string());
                     self.body.if_(&format!("{hi}[j] > {zero}"));
                     self.body.set(&any, self.syntax.boolean(true));

@@ -37,14 +37,24 @@ impl<'a> Gen<'a> {
                 self.body.let_(&unit, &upper_unit);
                 let up = self.scaled(mf.upper().height(), &unit);
                 self.body.let_(&hi, &up);
-                self.lagged_helper();
-                let l = format!(
-                    "lagged({unit}, {x}, {}, {}, {}, {})",
-                    self.num(*height),
-                    self.num(lag[0]),
-                    self.num(lag[1]),
-                    self.num(*split)
-                );
+                let l = if lag[0] == 0.0 && lag[1] == 0.0 {
+                    // No lag: `(unit - 0) / (1 - 0)` is `unit` exactly, whichever side.
+                    let zero = self.num(0.0);
+                    self.syntax.select(
+                        &format!("{unit} < {zero}"),
+                        &zero,
+                        &format!("{} * {unit}", self.num(*height)),
+                    )
+                } else {
+                    self.lagged_helper();
+                    format!(
+                        "lagged({unit}, {x}, {}, {}, {}, {})",
+                        self.num(*height),
+                        self.num(lag[0]),
+                        self.num(lag[1]),
+                        self.num(*split)
+                    )
+                };
                 let min = self.fmin(&l, &hi);
                 self.body.let_(&lo, &min);
             }

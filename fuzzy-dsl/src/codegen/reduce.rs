@@ -540,6 +540,11 @@ impl<'a> Gen<'a> {
     /// EIASC (Wu & Nie 2011; reduce/iasc.rs `eiasc_left`, `eiasc_right`): from all lower
     /// grades, the left end scanned up and the right end down to the KM switch condition.
     fn eiasc_helpers(&mut self) {
+        self.eiasc_left_helper();
+        self.eiasc_right_helper();
+    }
+
+    fn eiasc_left_helper(&mut self) {
         self.exact_helpers(Exact::Plain);
         self.side_helper("eiasc_left", false, |e| {
             Gen::side_sums(e, true);
@@ -557,6 +562,10 @@ impl<'a> Gen<'a> {
             e.let_("d", "hi[n - 1] - lo[n - 1]");
             e.ret("(a + c[n - 1] * d) / (b + d)");
         });
+    }
+
+    fn eiasc_right_helper(&mut self) {
+        self.exact_helpers(Exact::Plain);
         self.side_helper("eiasc_right", false, |e| {
             Gen::side_sums(e, false);
             e.var("a", "lc");
@@ -580,7 +589,7 @@ impl<'a> Gen<'a> {
     /// subtractive scan certified by KM.
     fn eods_helpers(&mut self) {
         self.km_from_helpers(Exact::Plain, &[true, false]);
-        self.eiasc_helpers();
+        self.eiasc_right_helper();
         self.side_helper("eods_left", false, |e| {
             Gen::side_sums(e, true);
             e.var("ua", "lc");

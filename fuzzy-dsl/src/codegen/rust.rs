@@ -192,7 +192,7 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
         text,
         "{header}\n\
          // Generated: parentheses, ranges and names are kept as the generator writes them.\n\
-         #![allow(unused_parens, unused_mut, unused_variables, dead_code, non_snake_case)]\n\
+         #![allow(unused_parens, unused_mut, unused_variables, unused_assignments, dead_code, non_snake_case)]\n\
          #![allow(clippy::all)]\n\n\
          /// Number of inputs.\npub const INPUTS: usize = {n_in};\n\
          /// Number of outputs.\npub const OUTPUTS: usize = {n_out};\n\

@@ -239,16 +239,7 @@ impl FuzzyController {
         dt: f64,
     ) -> anyhow::Result<AxisController> {
         let surface = PlanSurface::new(Arc::clone(&self.plan))?;
-        let controller = FuzzyPid::builder(
-            surface,
-            FuzzyGains::pid(gains.ke, gains.kd, gains.k0, gains.ki),
-        )
-        .sample_time(dt)
-        .derivative_filter(tau_d)
-        .input_limits(Limits::symmetric(1.0)?)
-        .output_limits(limits.output_limits()?)
-        .integral_limit(limits.integral_bound())
-        .build()?;
+        let controller = fuzzy_pid(surface, gains, limits, tau_d, dt)?;
         Ok(AxisController::Fuzzy(controller))
     }
 
@@ -272,6 +263,31 @@ impl FuzzyController {
             yaw: axis("yaw", &gains.yaw, &limits.yaw)?,
         })
     }
+}
+
+/// A fuzzy PD or PID on `surface` as [`FuzzyController::axis`] builds it: inputs clamped
+/// to `[-1, 1]`, the difference filtered with `tau_d`, the output and integral limits of
+/// `limits`.
+///
+/// # Errors
+/// As [`FuzzyController::axis`].
+pub(crate) fn fuzzy_pid<S: fuzzy_control::Surface>(
+    surface: S,
+    gains: &FuzzyAxisGains,
+    limits: &PidGains,
+    tau_d: f64,
+    dt: f64,
+) -> anyhow::Result<FuzzyPid<S>> {
+    Ok(FuzzyPid::builder(
+        surface,
+        FuzzyGains::pid(gains.ke, gains.kd, gains.k0, gains.ki),
+    )
+    .sample_time(dt)
+    .derivative_filter(tau_d)
+    .input_limits(Limits::symmetric(1.0)?)
+    .output_limits(limits.output_limits()?)
+    .integral_limit(limits.integral_bound())
+    .build()?)
 }
 
 impl FuzzyAxisGains {

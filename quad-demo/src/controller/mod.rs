@@ -14,8 +14,9 @@
 mod axis;
 pub mod fuzzy;
 mod gains;
+pub mod generated;
 
-pub use axis::{AxisController, FuzzyAxis, PidGains};
+pub use axis::{AxisController, FuzzyAxis, GeneratedAxis, PidGains};
 pub use gains::GainsFile;
 
 use anyhow::Context;
