@@ -198,12 +198,12 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
          /// Number of outputs.\npub const OUTPUTS: usize = {n_out};\n\
          /// Input names, in the order of `eval`'s argument.\n\
          pub const INPUT_NAMES: [&str; INPUTS] = [{}];\n\
-         /// Input ranges.\npub const INPUT_MIN: [{t}; INPUTS] = [{}];\n\
-         pub const INPUT_MAX: [{t}; INPUTS] = [{}];\n\
+         /// Lower ends of the input ranges.\npub const INPUT_MIN: [{t}; INPUTS] = [{}];\n\
+         /// Upper ends of the input ranges.\npub const INPUT_MAX: [{t}; INPUTS] = [{}];\n\
          /// Output names, in the order of `eval`'s result.\n\
          pub const OUTPUT_NAMES: [&str; OUTPUTS] = [{}];\n\
-         /// Output ranges.\npub const OUTPUT_MIN: [{t}; OUTPUTS] = [{}];\n\
-         pub const OUTPUT_MAX: [{t}; OUTPUTS] = [{}];\n\n\
+         /// Lower ends of the output ranges.\npub const OUTPUT_MIN: [{t}; OUTPUTS] = [{}];\n\
+         /// Upper ends of the output ranges.\npub const OUTPUT_MAX: [{t}; OUTPUTS] = [{}];\n\n\
          const NAN: {t} = {t}::NAN;\n\n\
          {state_decl}\
          {helpers}{tables}\
