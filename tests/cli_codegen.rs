@@ -42,7 +42,8 @@ fn writes_the_c_header_and_source() {
     assert!(c.contains("from quad-demo/controllers/it2_fpd.fz") && c.contains("fuzzy-dsl"));
     assert!(c.contains("type reducer km"), "{c}");
     // Constant consequents: the sort orders are tables, no sorting at run time.
-    assert!(c.contains("ORDER_L0") && !c.contains("sort_indices"));
+    // Constant consequents: their sorted order is a table, no sorting at run time.
+    assert!(c.contains("LC0_") && !c.contains("sort_indices"));
     assert!(!c.contains("malloc"));
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -114,13 +115,14 @@ fn refuses_what_it_cannot_generate() {
     assert_eq!(run.code, 1);
     assert!(
         run.stderr
-            .contains("code generation does not support the no-fire policy 'previous'"),
+            .contains("code generation does not support formula consequents"),
         "{}",
         run.stderr
     );
     assert!(!std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("unused")
         .exists());
+    // Every type reducer is generated: EKM, bit for bit.
     let run = fuzzy(
         &[
             "codegen",
@@ -130,11 +132,18 @@ fn refuses_what_it_cannot_generate() {
             "--reducer",
             "ekm",
             "--check",
+            "--points",
+            "2000",
         ],
         None,
     );
-    assert_eq!(run.code, 1);
-    assert!(run.stderr.contains("type reducer 'ekm'"), "{}", run.stderr);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(
+        run.stdout
+            .starts_with("2000 points, 2000 of 2000 values bit for bit"),
+        "{}",
+        run.stdout
+    );
 }
 
 #[test]

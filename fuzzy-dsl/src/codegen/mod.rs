@@ -568,16 +568,25 @@ rules { if x is lo then y is a  if x is hi then y is b }";
     }
 
     #[test]
-    fn refusals_name_the_feature() {
+    fn previous_outputs_are_an_explicit_state() {
         let mut s = system();
         s.output_mut(fuzzy_core::OutputId(0))
             .expect("output")
             .no_fire = NoFire::Previous;
-        let error = generate(&s, &Options::new(Lang::C, Float::F64, "t.fz")).unwrap_err();
-        assert_eq!(
-            error.to_string(),
-            "code generation does not support the no-fire policy 'previous' (output 'y'), \
-             which needs state between calls yet"
-        );
+        let c = generate(&s, &Options::new(Lang::C, Float::F64, "t.fz")).expect("ok");
+        assert!(c.stateful);
+        assert!(c.files[0]
+            .1
+            .contains("typedef struct { double previous[T_OUTPUTS]; } t_state;"));
+        assert!(c.files[0].1.contains(
+            "void t_eval(t_state *state, const double in[T_INPUTS], double out[T_OUTPUTS]);"
+        ));
+        let r = generate(&s, &Options::new(Lang::Rust, Float::F32, "t.fz")).expect("ok");
+        assert!(r.files[0].1.contains("pub struct State {"));
+        assert!(r.files[0]
+            .1
+            .contains("pub fn eval(state: &mut State, input: &[f32; INPUTS]) -> [f32; OUTPUTS]"));
+        let plain = generate(&system(), &Options::new(Lang::C, Float::F64, "t.fz")).expect("ok");
+        assert!(!plain.stateful && !plain.files[0].1.contains("t_state"));
     }
 }
