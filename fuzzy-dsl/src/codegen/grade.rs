@@ -149,20 +149,20 @@ impl<'a> Gen<'a> {
         Ok(match *shape {
             Shape::Triangle { a, b, c } => {
                 self.shape_helper("mf_triangle", &["a", "b", "c"], |e| {
-                    // `eval_shape`'s branches as selects (the side of the peak is a coin
-                    // toss per point): the same value on every branch, since at `x == b`
-                    // the falling side is exactly 1 unless `b == c`, which the peak test
-                    // covers.
                     let (zero, one) = (e.num(0.0), e.num(1.0));
                     let inf = e.num(f64::INFINITY);
                     let ninf = e.num(f64::NEG_INFINITY);
-                    let left = e.select(&format!("a == {ninf}"), &one, "(x - a) / (b - a)");
-                    e.let_("left", &left);
-                    let right = e.select(&format!("c == {inf}"), &one, "(c - x) / (c - b)");
-                    e.let_("right", &right);
-                    let side = e.select("x < b", "left", "right");
-                    let peak = e.select("x == b", &one, &side);
-                    let sel = e.select("x < a || x > c", &zero, &peak);
+                    e.if_("x < a || x > c");
+                    e.ret(&zero);
+                    e.close();
+                    e.if_("x == b");
+                    e.ret(&one);
+                    e.close();
+                    e.if_("x < b");
+                    let sel = e.select(&format!("a == {ninf}"), &one, "(x - a) / (b - a)");
+                    e.ret(&sel);
+                    e.close();
+                    let sel = e.select(&format!("c == {inf}"), &one, "(c - x) / (c - b)");
                     e.ret(&sel);
                 });
                 format!(
@@ -174,17 +174,20 @@ impl<'a> Gen<'a> {
             }
             Shape::Trapezoid { a, b, c, d } => {
                 self.shape_helper("mf_trapezoid", &["a", "b", "c", "d"], |e| {
-                    // `eval_shape`'s branches as selects, the same value on every branch.
                     let (zero, one) = (e.num(0.0), e.num(1.0));
                     let inf = e.num(f64::INFINITY);
                     let ninf = e.num(f64::NEG_INFINITY);
-                    let left = e.select(&format!("a == {ninf}"), &one, "(x - a) / (b - a)");
-                    e.let_("left", &left);
-                    let top = e.select(&format!("x <= c || d == {inf}"), &one, "(d - x) / (d - c)");
-                    e.let_("top", &top);
-                    let side = e.select("x < b", "left", "top");
-                    let sel = e.select("x < a || x > d", &zero, &side);
+                    e.if_("x < a || x > d");
+                    e.ret(&zero);
+                    e.close();
+                    e.if_("x < b");
+                    let sel = e.select(&format!("a == {ninf}"), &one, "(x - a) / (b - a)");
                     e.ret(&sel);
+                    e.close();
+                    e.if_(&format!("x <= c || d == {inf}"));
+                    e.ret(&one);
+                    e.close();
+                    e.ret("(d - x) / (d - c)");
                 });
                 format!(
                     "mf_trapezoid({x}, {}, {}, {}, {})",

@@ -65,22 +65,6 @@ impl<'a> Gen<'a> {
             None => {
                 for link in links {
                     let w = format!("w_{}", link.rule);
-                    let constant = match &output.terms()[link.term].set {
-                        OutputSet::Constant(c) if link.hedges.is_empty() => Some(c.lower),
-                        _ => None,
-                    };
-                    if let Some(c) = constant {
-                        // Branch-free, the same bits: an unfired rule adds +0 to sums that
-                        // start at +0 and are never -0 (a sum of non-zero terms that cancels
-                        // rounds to +0), and a constant is finite, so `w * c` is never NaN.
-                        let fired = format!("{w} > {zero}");
-                        let c = self.num(c);
-                        let g = self.syntax.select(&fired, &w, &zero);
-                        let gz = self.syntax.select(&fired, &format!("{w} * {c}"), &zero);
-                        self.body.set(&sw, &format!("{sw} + {g}"));
-                        self.body.set(&swz, &format!("{swz} + {gz}"));
-                        continue;
-                    }
                     self.body.if_(&format!("{w} > {zero}"));
                     let g = if link.hedges.is_empty() {
                         w.clone()

@@ -38,9 +38,16 @@ fn mf_triangle(x: f64, a: f64, b: f64, c: f64) -> f64 {
     if x != x {
         return f64::NAN;
     }
-    let left: f64 = (if a == (-f64::INFINITY) { 1e0_f64 } else { (x - a) / (b - a) });
-    let right: f64 = (if c == f64::INFINITY { 1e0_f64 } else { (c - x) / (c - b) });
-    return (if x < a || x > c { 0e0_f64 } else { (if x == b { 1e0_f64 } else { (if x < b { left } else { right }) }) });
+    if x < a || x > c {
+        return 0e0_f64;
+    }
+    if x == b {
+        return 1e0_f64;
+    }
+    if x < b {
+        return (if a == (-f64::INFINITY) { 1e0_f64 } else { (x - a) / (b - a) });
+    }
+    return (if c == f64::INFINITY { 1e0_f64 } else { (c - x) / (c - b) });
 }
 
 #[inline]

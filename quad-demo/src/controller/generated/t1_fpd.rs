@@ -38,9 +38,16 @@ fn mf_triangle(x: f64, a: f64, b: f64, c: f64) -> f64 {
     if x != x {
         return f64::NAN;
     }
-    let left: f64 = (if a == (-f64::INFINITY) { 1e0_f64 } else { (x - a) / (b - a) });
-    let right: f64 = (if c == f64::INFINITY { 1e0_f64 } else { (c - x) / (c - b) });
-    return (if x < a || x > c { 0e0_f64 } else { (if x == b { 1e0_f64 } else { (if x < b { left } else { right }) }) });
+    if x < a || x > c {
+        return 0e0_f64;
+    }
+    if x == b {
+        return 1e0_f64;
+    }
+    if x < b {
+        return (if a == (-f64::INFINITY) { 1e0_f64 } else { (x - a) / (b - a) });
+    }
+    return (if c == f64::INFINITY { 1e0_f64 } else { (c - x) / (c - b) });
 }
 
 /// Evaluates one point: `input[i]` is input `i`; output `k` is element `k`.
@@ -95,56 +102,106 @@ pub fn eval(input: &[f64; INPUTS]) -> [f64; OUTPUTS] {
     let mut y0: f64 = f64::NAN;
     let mut sw0: f64 = 0e0_f64;
     let mut swz0: f64 = 0e0_f64;
-    sw0 = sw0 + (if w_0 > 0e0_f64 { w_0 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_0 > 0e0_f64 { w_0 * (-1e0_f64) } else { 0e0_f64 });
-    sw0 = sw0 + (if w_1 > 0e0_f64 { w_1 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_1 > 0e0_f64 { w_1 * (-1e0_f64) } else { 0e0_f64 });
-    sw0 = sw0 + (if w_2 > 0e0_f64 { w_2 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_2 > 0e0_f64 { w_2 * (-1e0_f64) } else { 0e0_f64 });
-    sw0 = sw0 + (if w_3 > 0e0_f64 { w_3 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_3 > 0e0_f64 { w_3 * (-5e-1_f64) } else { 0e0_f64 });
-    sw0 = sw0 + (if w_4 > 0e0_f64 { w_4 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_4 > 0e0_f64 { w_4 * 0e0_f64 } else { 0e0_f64 });
-    sw0 = sw0 + (if w_5 > 0e0_f64 { w_5 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_5 > 0e0_f64 { w_5 * (-1e0_f64) } else { 0e0_f64 });
-    sw0 = sw0 + (if w_6 > 0e0_f64 { w_6 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_6 > 0e0_f64 { w_6 * (-1e0_f64) } else { 0e0_f64 });
-    sw0 = sw0 + (if w_7 > 0e0_f64 { w_7 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_7 > 0e0_f64 { w_7 * (-5e-1_f64) } else { 0e0_f64 });
-    sw0 = sw0 + (if w_8 > 0e0_f64 { w_8 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_8 > 0e0_f64 { w_8 * 0e0_f64 } else { 0e0_f64 });
-    sw0 = sw0 + (if w_9 > 0e0_f64 { w_9 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_9 > 0e0_f64 { w_9 * 5e-1_f64 } else { 0e0_f64 });
-    sw0 = sw0 + (if w_10 > 0e0_f64 { w_10 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_10 > 0e0_f64 { w_10 * (-1e0_f64) } else { 0e0_f64 });
-    sw0 = sw0 + (if w_11 > 0e0_f64 { w_11 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_11 > 0e0_f64 { w_11 * (-5e-1_f64) } else { 0e0_f64 });
-    sw0 = sw0 + (if w_12 > 0e0_f64 { w_12 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_12 > 0e0_f64 { w_12 * 0e0_f64 } else { 0e0_f64 });
-    sw0 = sw0 + (if w_13 > 0e0_f64 { w_13 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_13 > 0e0_f64 { w_13 * 5e-1_f64 } else { 0e0_f64 });
-    sw0 = sw0 + (if w_14 > 0e0_f64 { w_14 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_14 > 0e0_f64 { w_14 * 1e0_f64 } else { 0e0_f64 });
-    sw0 = sw0 + (if w_15 > 0e0_f64 { w_15 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_15 > 0e0_f64 { w_15 * 5e-1_f64 } else { 0e0_f64 });
-    sw0 = sw0 + (if w_16 > 0e0_f64 { w_16 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_16 > 0e0_f64 { w_16 * 0e0_f64 } else { 0e0_f64 });
-    sw0 = sw0 + (if w_17 > 0e0_f64 { w_17 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_17 > 0e0_f64 { w_17 * 5e-1_f64 } else { 0e0_f64 });
-    sw0 = sw0 + (if w_18 > 0e0_f64 { w_18 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_18 > 0e0_f64 { w_18 * 1e0_f64 } else { 0e0_f64 });
-    sw0 = sw0 + (if w_19 > 0e0_f64 { w_19 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_19 > 0e0_f64 { w_19 * 1e0_f64 } else { 0e0_f64 });
-    sw0 = sw0 + (if w_20 > 0e0_f64 { w_20 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_20 > 0e0_f64 { w_20 * 0e0_f64 } else { 0e0_f64 });
-    sw0 = sw0 + (if w_21 > 0e0_f64 { w_21 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_21 > 0e0_f64 { w_21 * 5e-1_f64 } else { 0e0_f64 });
-    sw0 = sw0 + (if w_22 > 0e0_f64 { w_22 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_22 > 0e0_f64 { w_22 * 1e0_f64 } else { 0e0_f64 });
-    sw0 = sw0 + (if w_23 > 0e0_f64 { w_23 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_23 > 0e0_f64 { w_23 * 1e0_f64 } else { 0e0_f64 });
-    sw0 = sw0 + (if w_24 > 0e0_f64 { w_24 } else { 0e0_f64 });
-    swz0 = swz0 + (if w_24 > 0e0_f64 { w_24 * 1e0_f64 } else { 0e0_f64 });
+    if w_0 > 0e0_f64 {
+        sw0 = sw0 + w_0;
+        swz0 = swz0 + w_0 * (-1e0_f64);
+    }
+    if w_1 > 0e0_f64 {
+        sw0 = sw0 + w_1;
+        swz0 = swz0 + w_1 * (-1e0_f64);
+    }
+    if w_2 > 0e0_f64 {
+        sw0 = sw0 + w_2;
+        swz0 = swz0 + w_2 * (-1e0_f64);
+    }
+    if w_3 > 0e0_f64 {
+        sw0 = sw0 + w_3;
+        swz0 = swz0 + w_3 * (-5e-1_f64);
+    }
+    if w_4 > 0e0_f64 {
+        sw0 = sw0 + w_4;
+        swz0 = swz0 + w_4 * 0e0_f64;
+    }
+    if w_5 > 0e0_f64 {
+        sw0 = sw0 + w_5;
+        swz0 = swz0 + w_5 * (-1e0_f64);
+    }
+    if w_6 > 0e0_f64 {
+        sw0 = sw0 + w_6;
+        swz0 = swz0 + w_6 * (-1e0_f64);
+    }
+    if w_7 > 0e0_f64 {
+        sw0 = sw0 + w_7;
+        swz0 = swz0 + w_7 * (-5e-1_f64);
+    }
+    if w_8 > 0e0_f64 {
+        sw0 = sw0 + w_8;
+        swz0 = swz0 + w_8 * 0e0_f64;
+    }
+    if w_9 > 0e0_f64 {
+        sw0 = sw0 + w_9;
+        swz0 = swz0 + w_9 * 5e-1_f64;
+    }
+    if w_10 > 0e0_f64 {
+        sw0 = sw0 + w_10;
+        swz0 = swz0 + w_10 * (-1e0_f64);
+    }
+    if w_11 > 0e0_f64 {
+        sw0 = sw0 + w_11;
+        swz0 = swz0 + w_11 * (-5e-1_f64);
+    }
+    if w_12 > 0e0_f64 {
+        sw0 = sw0 + w_12;
+        swz0 = swz0 + w_12 * 0e0_f64;
+    }
+    if w_13 > 0e0_f64 {
+        sw0 = sw0 + w_13;
+        swz0 = swz0 + w_13 * 5e-1_f64;
+    }
+    if w_14 > 0e0_f64 {
+        sw0 = sw0 + w_14;
+        swz0 = swz0 + w_14 * 1e0_f64;
+    }
+    if w_15 > 0e0_f64 {
+        sw0 = sw0 + w_15;
+        swz0 = swz0 + w_15 * 5e-1_f64;
+    }
+    if w_16 > 0e0_f64 {
+        sw0 = sw0 + w_16;
+        swz0 = swz0 + w_16 * 0e0_f64;
+    }
+    if w_17 > 0e0_f64 {
+        sw0 = sw0 + w_17;
+        swz0 = swz0 + w_17 * 5e-1_f64;
+    }
+    if w_18 > 0e0_f64 {
+        sw0 = sw0 + w_18;
+        swz0 = swz0 + w_18 * 1e0_f64;
+    }
+    if w_19 > 0e0_f64 {
+        sw0 = sw0 + w_19;
+        swz0 = swz0 + w_19 * 1e0_f64;
+    }
+    if w_20 > 0e0_f64 {
+        sw0 = sw0 + w_20;
+        swz0 = swz0 + w_20 * 0e0_f64;
+    }
+    if w_21 > 0e0_f64 {
+        sw0 = sw0 + w_21;
+        swz0 = swz0 + w_21 * 5e-1_f64;
+    }
+    if w_22 > 0e0_f64 {
+        sw0 = sw0 + w_22;
+        swz0 = swz0 + w_22 * 1e0_f64;
+    }
+    if w_23 > 0e0_f64 {
+        sw0 = sw0 + w_23;
+        swz0 = swz0 + w_23 * 1e0_f64;
+    }
+    if w_24 > 0e0_f64 {
+        sw0 = sw0 + w_24;
+        swz0 = swz0 + w_24 * 1e0_f64;
+    }
     if sw0 > 0e0_f64 {
         y0 = swz0 / sw0;
     }
