@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The generated f32 C of the shipped flight controllers on a Cortex-M4F: cross-compiled with
 # Debian's arm-none-eabi toolchain, run under QEMU's mps2-an386 with semihosting on a few
-# hundred points, and compared with the same C compiled for the host. Prints flash, RAM and
-# stack figures (docs/EMBEDDED.md). Called from .ci/run; installs the toolchain if missing.
+# hundred points, and compared with the same C compiled for the host. Prints flash (-O2 and
+# -Os), RAM, the worst stack and the instructions per evaluation (docs/EMBEDDED.md). Called
+# from .ci/run; installs the toolchain if missing.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 repo=$PWD
@@ -116,7 +117,8 @@ C
         && arm-none-eabi-gcc "${target_flags[@]}" --specs=rdimon.specs -nostartfiles \
             -T "$here/mps2_an386.ld" -o target.elf "$here/startup.c" target.c "$name.o" -lm)
     # -icount shift=0: the virtual clock advances 1 ns per instruction, so SysTick (on the
-    # 25 MHz processor clock) counts instructions; the calibration loop gives the ratio.
+    # processor clock, derived from the virtual one) counts instructions; the calibration
+    # loop gives instructions per tick.
     timeout 300 qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none -icount shift=0 \
         -semihosting-config enable=on,target=native -kernel "$dir/target.elf" >"$dir/run.txt"
     grep -v '^#' "$dir/run.txt" >"$dir/got.txt"

@@ -110,8 +110,14 @@ impl<'a> Gen<'a> {
         let (gl, gh) = (format!("gl_{r}"), format!("gh_{r}"));
         self.body.let_(&gl, &lo);
         self.body.let_(&gh, &hi);
-        // `ordered_lower`: the lower end at most the upper one.
-        let ordered = self.syntax.select(&format!("{gl} > {gh}"), &gh, &gl);
+        // `ordered_lower`: the lower end at most the upper one. Minimum, product and
+        // maximum of grades in [0, 1] with lower <= upper keep that order, rounding too
+        // (each rounds monotonically), so there the select never picks the upper end.
+        let ordered = if monotone(&rule.antecedent, and, or) {
+            gl.clone()
+        } else {
+            self.syntax.select(&format!("{gl} > {gh}"), &gh, &gl)
+        };
         let wl = self.weighted(rule.weight, &ordered);
         let wh = self.weighted(rule.weight, &gh);
         self.body.var(&format!("wl_{r}"), &wl);
@@ -265,4 +271,21 @@ pub(super) fn comparison_expr(comparison: fuzzy_core::Comparison, a: &str, b: &s
         C::Greater => ">",
     };
     format!("{a} {op} {b}")
+}
+
+/// True when an antecedent is terms without hedges under minimum, product and maximum only:
+/// its lower grade cannot exceed its upper one.
+fn monotone(a: &Antecedent, and: TNorm, or: SNorm) -> bool {
+    match a {
+        Antecedent::Is { hedges, .. } => hedges.is_empty(),
+        Antecedent::Not(_) => false,
+        Antecedent::And(x, y) => {
+            matches!(and, TNorm::Minimum | TNorm::Product)
+                && monotone(x, and, or)
+                && monotone(y, and, or)
+        }
+        Antecedent::Or(x, y) => {
+            or == SNorm::Maximum && monotone(x, and, or) && monotone(y, and, or)
+        }
+    }
 }
