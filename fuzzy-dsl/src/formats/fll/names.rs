@@ -64,12 +64,14 @@ pub(super) const DEFUZZIFIER_NAMES: &Names<Defuzzifier> = &[
     (&["WeightedSum"], Defuzzifier::WeightedSum),
 ];
 
+/// fuzzylite's name of a t-norm.
 pub(crate) fn tnorm_name(t: TNorm) -> &'static str {
-    name_of(TNORM_NAMES, t).unwrap_or("Minimum")
+    name_of(TNORM_NAMES, t).expect("TNORM_NAMES names every t-norm (tested)")
 }
 
+/// fuzzylite's name of an s-norm.
 pub(crate) fn snorm_name(s: SNorm) -> &'static str {
-    name_of(SNORM_NAMES, s).unwrap_or("Maximum")
+    name_of(SNORM_NAMES, s).expect("SNORM_NAMES names every s-norm (tested)")
 }
 
 /// fuzzylite's hedge names.
@@ -273,6 +275,16 @@ pub(crate) fn shape_to_fll(shape: &Shape) -> Option<(&'static str, Vec<f64>)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_norm_has_a_name() {
+        for t in TNorm::ALL {
+            assert_eq!(lookup(TNORM_NAMES, tnorm_name(t)), Some(t));
+        }
+        for s in SNorm::ALL {
+            assert_eq!(lookup(SNORM_NAMES, snorm_name(s)), Some(s));
+        }
+    }
 
     #[test]
     fn every_hedge_has_a_name() {
