@@ -753,10 +753,7 @@ fn eval_shape(shape: &Shape, x: f64) -> f64 {
             center,
             width,
             slope,
-        } => {
-            let t = ((x - center) / width).abs();
-            1.0 / (1.0 + math::powf(t, 2.0 * slope))
-        }
+        } => bell(x, center, width, 2.0 * slope),
         Shape::Sigmoid { inflection, slope } => sigmoid(x, inflection, slope),
         Shape::DiffSigmoid {
             slope1,
@@ -852,14 +849,21 @@ fn eval_shape(shape: &Shape, x: f64) -> f64 {
 
 /// exp(-(x - mean)^2 / (2 sigma^2)).
 #[inline]
-fn gaussian(x: f64, mean: f64, sigma: f64) -> f64 {
+pub(crate) fn gaussian(x: f64, mean: f64, sigma: f64) -> f64 {
     let t = (x - mean) / sigma;
     math::exp(-0.5 * t * t)
 }
 
+/// 1 / (1 + |(x - center) / width|^power), the generalized bell of slope `power / 2`.
+#[inline]
+pub(crate) fn bell(x: f64, center: f64, width: f64, power: f64) -> f64 {
+    let t = ((x - center) / width).abs();
+    1.0 / (1.0 + math::powf(t, power))
+}
+
 /// 1 / (1 + exp(-slope (x - inflection))). Overflow of the exponential gives 0, as it should.
 #[inline]
-fn sigmoid(x: f64, inflection: f64, slope: f64) -> f64 {
+pub(crate) fn sigmoid(x: f64, inflection: f64, slope: f64) -> f64 {
     1.0 / (1.0 + math::exp(-slope * (x - inflection)))
 }
 

@@ -14,6 +14,7 @@
 
 mod compile;
 mod fire;
+mod flat;
 mod grade;
 mod infer;
 mod max_centroid;
@@ -104,6 +105,11 @@ pub struct Plan {
 pub(crate) enum Route {
     /// Any system: every term graded, every rule fired, every output inferred.
     Dense,
+    /// Type-1 systems whose rules fold one norm over their terms (a term, an `and` chain,
+    /// an `or` chain), in blocks activated by `General` or a threshold: the dense route's
+    /// arithmetic in one pass per stage over flat arrays, upper grades only
+    /// (`plan/flat.rs`).
+    Flat(alloc::boxed::Box<flat::FlatRules>),
     /// Any system with terms of bounded support where skipping pays: only the terms whose
     /// support holds the input are graded, and only the conjunctive rules whose terms are
     /// all active are fired (see [`Plan::set_sparse`]).
@@ -619,14 +625,17 @@ impl Plan {
     /// bounded support, and it pays (see [`Plan::set_sparse`]).
     #[must_use]
     pub fn is_sparse(&self) -> bool {
-        !matches!(self.route, Route::Dense)
+        matches!(self.route, Route::Sparse | Route::Table(_))
     }
 
     /// The route [`Plan::eval`] takes, from what the plan compiled (the one decision; see
     /// [`Route`]).
     pub(crate) fn choose_route(&self) -> Route {
         if self.sparse.is_none() {
-            return Route::Dense;
+            return match flat::FlatRules::of(self) {
+                Some(rules) => Route::Flat(alloc::boxed::Box::new(rules)),
+                None => Route::Dense,
+            };
         }
         let Some(table) = &self.table else {
             return Route::Sparse;
@@ -680,7 +689,7 @@ impl Plan {
             }
         }
         // A kernel may have copied the reducer, or admit only some.
-        if self.is_sparse() {
+        if !matches!(self.route, Route::Dense) {
             self.route = self.choose_route();
         }
     }
@@ -703,6 +712,9 @@ impl Plan {
         if let (Route::Table(TableKernel::Window(kernel)), false) = (&self.route, scratch.recording)
         {
             return self.eval_window_or_nan(kernel, inputs, scratch, outputs);
+        }
+        if let (Route::Flat(rules), false) = (&self.route, scratch.recording) {
+            return self.eval_flat_or_nan(rules, inputs, scratch, outputs);
         }
         self.eval_other_or_nan(inputs, scratch, outputs);
     }
@@ -755,6 +767,9 @@ impl Plan {
             (Route::Table(TableKernel::CosWindow(kernel)), _, false) => {
                 return self.eval_cos_window(kernel, inputs, scratch, outputs)
             }
+            (Route::Flat(rules), _, false) => {
+                return self.eval_flat(rules, inputs, scratch, outputs)
+            }
             (Route::Table(TableKernel::Pair), Some(table), false) => {
                 if let Some(result) = self.eval_pair_entry(table, inputs, scratch, outputs) {
                     return result;
@@ -774,7 +789,7 @@ impl Plan {
         outputs: &mut [f64],
     ) -> core::result::Result<(), EvalError> {
         let (sparse, table) = match self.route {
-            Route::Dense => (None, None),
+            Route::Dense | Route::Flat(_) => (None, None),
             Route::Sparse => (self.sparse.as_ref(), None),
             Route::Table(_) => (self.sparse.as_ref(), self.table.as_ref()),
         };

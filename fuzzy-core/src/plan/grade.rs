@@ -55,14 +55,16 @@ impl SlotGrade {
 }
 
 /// How [`Plan::grade`] evaluates the term of a slot: type-1 triangles and trapezoids with
-/// finite feet by one branch-free kernel (a triangle is the trapezoid `[a, b, b, c]`), the
-/// rest, and every term of an IT2 plan, by [`IntervalMf::eval`].
+/// finite feet by one branch-free kernel (a triangle is the trapezoid `[a, b, b, c]`);
+/// type-1 Gaussians, bells and sigmoids by `mf.rs`'s own functions on parameters read
+/// here; the rest, and every term of an IT2 plan, by [`IntervalMf::eval`].
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct SlotKernel {
     kernel: Kernel,
     /// The input whose value the slot grades.
     pub(crate) input: u32,
-    /// The feet `a`, `d` and the left end of the plateau `b` of the upper function.
+    /// The feet `a`, `d` and the left end of the plateau `b` of the upper function; the
+    /// centre of a Gaussian or bell, the inflection of a sigmoid.
     a: f64,
     b: f64,
     d: f64,
@@ -73,7 +75,8 @@ pub(crate) struct SlotKernel {
     sign: [f64; 2],
     offset: [f64; 2],
     /// Widths of the rising and falling sides, or their exact reciprocals for
-    /// [`Kernel::Multiply`] (see [`Slopes`]).
+    /// [`Kernel::Multiply`] (see [`Slopes`]); a Gaussian's sigma, a bell's width and power
+    /// (twice its slope), a sigmoid's slope.
     widths: [f64; 2],
     height: f64,
 }
@@ -85,8 +88,37 @@ enum Kernel {
     Divide,
     /// `finite_trapezoid`, multiplying by the reciprocals.
     Multiply,
+    /// `mf::gaussian`.
+    Gaussian,
+    /// `mf::bell`.
+    Bell,
+    /// `mf::sigmoid`.
+    Sigmoid,
     /// [`IntervalMf::eval`] (of the upper function alone in type-1 plans).
     General,
+}
+
+impl SlotKernel {
+    /// The grade of the kernel's function at a non-NaN `x`; `None` for
+    /// [`Kernel::General`].
+    #[inline(always)]
+    pub(super) fn grade(&self, x: f64) -> Option<f64> {
+        self.unit(x).map(|unit| self.height * unit)
+    }
+
+    /// The grade of the kernel's shape at height 1 at a non-NaN `x`; `None` for
+    /// [`Kernel::General`].
+    #[inline(always)]
+    fn unit(&self, x: f64) -> Option<f64> {
+        Some(match self.kernel {
+            Kernel::Divide => finite_trapezoid::<false>(self, x),
+            Kernel::Multiply => finite_trapezoid::<true>(self, x),
+            Kernel::Gaussian => crate::mf::gaussian(x, self.a, self.widths[0]),
+            Kernel::Bell => crate::mf::bell(x, self.a, self.widths[0], self.widths[1]),
+            Kernel::Sigmoid => crate::mf::sigmoid(x, self.a, self.widths[0]),
+            Kernel::General => return None,
+        })
+    }
 }
 
 /// The [`SlotKernel`] of every slot of `inputs`.
@@ -98,13 +130,15 @@ pub(super) fn slot_grades(
     let mut kernels = Vec::with_capacity(input_terms.len());
     for (input_idx, input) in inputs.iter().enumerate() {
         for mf in &input_terms[input.slots.start as usize..input.slots.end as usize] {
-            let grade = match kind {
-                SystemType::Type1 => upper_grade(mf),
-                SystemType::Interval2 => SlotGrade::General,
+            let kernel = match kind {
+                SystemType::Type1 => {
+                    smooth_kernel(mf).unwrap_or_else(|| slot_kernel(upper_grade(mf)))
+                }
+                SystemType::Interval2 => slot_kernel(SlotGrade::General),
             };
             kernels.push(SlotKernel {
                 input: input_idx as u32,
-                ..slot_kernel(grade)
+                ..kernel
             });
         }
     }
@@ -147,6 +181,28 @@ fn slot_kernel(grade: SlotGrade) -> SlotKernel {
     }
 }
 
+/// The [`SlotKernel`] of a type-1 term whose upper function is a Gaussian, a bell or a
+/// sigmoid; `None` for other shapes.
+fn smooth_kernel(mf: &IntervalMf) -> Option<SlotKernel> {
+    let (kernel, a, widths) = match *mf.upper().shape() {
+        Shape::Gaussian { mean, sigma } => (Kernel::Gaussian, mean, [sigma, 0.0]),
+        Shape::Bell {
+            center,
+            width,
+            slope,
+        } => (Kernel::Bell, center, [width, 2.0 * slope]),
+        Shape::Sigmoid { inflection, slope } => (Kernel::Sigmoid, inflection, [slope, 0.0]),
+        _ => return None,
+    };
+    Some(SlotKernel {
+        kernel,
+        a,
+        widths,
+        height: mf.upper().height(),
+        ..slot_kernel(SlotGrade::General)
+    })
+}
+
 /// The [`SlotGrade`] of a term's upper function.
 pub(super) fn upper_grade(mf: &IntervalMf) -> SlotGrade {
     let height = mf.upper().height();
@@ -183,13 +239,13 @@ impl Plan {
     #[inline(always)]
     pub(crate) fn grade_by(&self, slot_kernel: &SlotKernel, slot: usize, x: f64) -> Interval {
         // The kernels assume a number (NaN takes `eval_shape`'s NaN rule).
-        let unit = match slot_kernel.kernel {
-            _ if x.is_nan() => return self.grade_general(slot, x),
-            Kernel::Divide => finite_trapezoid::<false>(slot_kernel, x),
-            Kernel::Multiply => finite_trapezoid::<true>(slot_kernel, x),
-            Kernel::General => return self.grade_general(slot, x),
-        };
-        Interval::point(slot_kernel.height * unit)
+        if x.is_nan() {
+            return self.grade_general(slot, x);
+        }
+        match slot_kernel.grade(x) {
+            Some(grade) => Interval::point(grade),
+            None => self.grade_general(slot, x),
+        }
     }
 
     /// Every slot's grade at its input's admitted value (`scratch.x`): one pass over the
@@ -406,12 +462,7 @@ mod tests {
                 }
                 // The kernels assume a number (`Plan::grade` sends NaN elsewhere).
                 for x in xs.into_iter().filter(|x| !x.is_nan()) {
-                    let unit = match slot_kernel.kernel {
-                        Kernel::Divide => finite_trapezoid::<false>(&slot_kernel, x),
-                        Kernel::Multiply => finite_trapezoid::<true>(&slot_kernel, x),
-                        Kernel::General => unreachable!("skipped above"),
-                    };
-                    let got = slot_kernel.height * unit;
+                    let got = slot_kernel.height * slot_kernel.unit(x).expect("inlined");
                     let want = mf.eval(x);
                     assert_eq!(
                         got.to_bits(),
@@ -426,5 +477,57 @@ mod tests {
             2 * 16,
             "every finite shape above is valid and inlined"
         );
+    }
+
+    /// Gaussians, bells and sigmoids give `Mf::eval`'s bits, their parameters read right.
+    #[test]
+    fn smooth_kernels_are_mf_eval_bit_for_bit() {
+        let shapes = [
+            Shape::Gaussian {
+                mean: 5.0,
+                sigma: 1.5,
+            },
+            Shape::Gaussian {
+                mean: -0.3,
+                sigma: 1e-3,
+            },
+            Shape::Bell {
+                center: 2.0,
+                width: 3.0,
+                slope: 2.5,
+            },
+            Shape::Bell {
+                center: 0.0,
+                width: 0.5,
+                slope: 1.0,
+            },
+            Shape::Sigmoid {
+                inflection: 4.0,
+                slope: -3.0,
+            },
+            Shape::Sigmoid {
+                inflection: 0.0,
+                slope: 20.0,
+            },
+        ];
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            1e-300,
+        ];
+        xs.extend((-40..=40).map(|i| f64::from(i) * 0.37));
+        for shape in shapes {
+            for height in [1.0, 0.7] {
+                let mf = Mf::new(shape.clone()).unwrap().with_height(height).unwrap();
+                let slot_kernel = smooth_kernel(&IntervalMf::from_type1(mf.clone())).unwrap();
+                for &x in &xs {
+                    let got = slot_kernel.height * slot_kernel.unit(x).unwrap();
+                    assert_eq!(got.to_bits(), mf.eval(x).to_bits(), "{shape:?} at {x:e}");
+                }
+            }
+        }
     }
 }

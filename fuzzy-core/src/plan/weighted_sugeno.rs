@@ -3,13 +3,13 @@
 //! consequents' coefficients in one flat array.
 //!
 //! The general path (`infer.rs`'s `weighted`) skips the links whose rule did not fire
-//! (strength 0, or NaN), and evaluates a linear consequent only for a fired rule. When
-//! every consequent is a finite constant, the unfired links instead add `0` to the sum of
-//! strengths and `0 * z`, a zero, to the sum of products: both sums start at +0, so they
-//! are never -0 (`x + y` is -0 only when both are), and adding a zero of either sign
-//! leaves them as they are. So the sums are the general path's bit for bit, without an
-//! unpredictable branch per link. A linear consequent can be infinite at an admitted
-//! input, where `0 * z` is NaN: those outputs keep the branch.
+//! (strength 0, or NaN). This kernel instead evaluates every link's consequent and adds a
+//! selected zero for an unfired one, to the sum of strengths and to the sum of products:
+//! both sums start at +0, so they are never -0 (`x + y` is -0 only when both are), and
+//! adding a zero of either sign leaves them as they are. So the sums are the general
+//! path's bit for bit, without an unpredictable branch per link. With finite constants
+//! the strength is selected (`0 * z` is a zero); otherwise the product is, since a linear
+//! consequent can be infinite at an admitted input, where `0 * z` is NaN.
 
 use super::infer::weighted_y;
 use super::*;
@@ -21,9 +21,17 @@ pub(crate) struct WeightedSugeno {
     /// The linear consequents' coefficients, each link's at `SugenoLink::coefficients`.
     coefficients: Vec<f64>,
     weighted_sum: bool,
-    /// True when every consequent is a finite constant (see the module's comment).
-    branch_free: bool,
+    /// True when every consequent is a finite constant: the kernel then skips the
+    /// coefficients, and selects the strength rather than the product (`0 * z` is a zero).
+    finite_constants: bool,
+    /// `n` when every consequent is linear with `n` coefficients (1 to
+    /// [`MAX_UNROLLED`]): the coefficients are then rows of `n`, evaluated unrolled; 0
+    /// otherwise.
+    stride: usize,
 }
+
+/// The most coefficients per consequent that [`WeightedSugeno::y`] evaluates unrolled.
+const MAX_UNROLLED: usize = 4;
 
 /// One link: the rule whose strength weighs the consequent `constant + sum(c_i * x_i)`,
 /// where `c` is `coefficients[range]`, `x` the inputs from the first (empty for a
@@ -50,7 +58,7 @@ impl WeightedSugeno {
             return None;
         }
         let mut coefficients = Vec::new();
-        let mut branch_free = true;
+        let mut finite_constants = true;
         let mut kernel_links = Vec::with_capacity(links.len());
         for link in links {
             if link.is_hedged() {
@@ -59,11 +67,11 @@ impl WeightedSugeno {
             let start = coefficients.len() as u32;
             let constant = match &consequents[link.term as usize] {
                 Consequent::Constant(c) => {
-                    branch_free &= c.lower.is_finite();
+                    finite_constants &= c.lower.is_finite();
                     c.lower
                 }
                 Consequent::Linear(linear) => {
-                    branch_free = false;
+                    finite_constants = false;
                     // `Linear::eval` zips the coefficients with the inputs.
                     let n = linear.coefficients.len().min(n_inputs);
                     coefficients.extend_from_slice(&linear.coefficients[..n]);
@@ -77,47 +85,88 @@ impl WeightedSugeno {
                 coefficients: (start, coefficients.len() as u32),
             });
         }
+        let n = kernel_links
+            .first()
+            .map_or(0, |link| link.coefficients.1 as usize);
+        let rows = kernel_links
+            .iter()
+            .all(|link| (link.coefficients.1 - link.coefficients.0) as usize == n);
+        let stride = if rows && (1..=MAX_UNROLLED).contains(&n) {
+            n
+        } else {
+            0
+        };
         Some(WeightedSugeno {
             links: kernel_links,
             coefficients,
             weighted_sum,
-            branch_free,
+            finite_constants,
+            stride,
         })
     }
 
     /// The output's `y` from the rules' strengths `w` at the admitted inputs `x` (NaN when
     /// no rule fired).
-    #[inline]
+    #[inline(always)]
     pub(super) fn y(&self, w: &[f64], x: &[f64]) -> f64 {
-        if !self.branch_free {
-            return self.y_with_branches(w, x);
-        }
         let mut sum_w = 0.0;
         let mut sum_wz = 0.0;
-        for link in &self.links {
-            let g = w[link.rule as usize];
-            // An unfired rule's strength as 0 (NaN fails `>`).
-            let g = if g > 0.0 { g } else { 0.0 };
-            sum_w += g;
-            sum_wz += g * link.constant;
+        if self.finite_constants {
+            for link in &self.links {
+                let g = w[link.rule as usize];
+                // An unfired rule's strength as +0 (NaN fails `>`).
+                let g = if g > 0.0 { g } else { 0.0 };
+                sum_w += g;
+                sum_wz += g * link.constant;
+            }
+        } else {
+            let (sums_w, sums_wz) = match self.stride {
+                1 => self.linear_rows::<1>(w, x),
+                2 => self.linear_rows::<2>(w, x),
+                3 => self.linear_rows::<3>(w, x),
+                4 => self.linear_rows::<4>(w, x),
+                _ => self.products(w, |link| self.value(link, x)),
+            };
+            sum_w = sums_w;
+            sum_wz = sums_wz;
         }
         weighted_y(sum_w, sum_wz, self.weighted_sum)
     }
 
-    /// [`WeightedSugeno::y`] skipping unfired links, out of line so that the branch-free
-    /// loop inlines into its caller without this one's registers.
-    #[inline(never)]
-    fn y_with_branches(&self, w: &[f64], x: &[f64]) -> f64 {
+    /// The sums of strengths and of products `g * z`, an unfired link (strength 0, or
+    /// NaN, which fails `>`) adding +0 to both (see the module's comment).
+    #[inline(always)]
+    fn products(&self, w: &[f64], z: impl Fn(&SugenoLink) -> f64) -> (f64, f64) {
         let mut sum_w = 0.0;
         let mut sum_wz = 0.0;
         for link in &self.links {
             let g = w[link.rule as usize];
-            if g > 0.0 {
-                sum_w += g;
-                sum_wz += g * self.value(link, x);
-            }
+            let fired = g > 0.0;
+            let gz = g * z(link);
+            sum_w += if fired { g } else { 0.0 };
+            sum_wz += if fired { gz } else { 0.0 };
         }
-        weighted_y(sum_w, sum_wz, self.weighted_sum)
+        (sum_w, sum_wz)
+    }
+
+    /// [`WeightedSugeno::products`] of linear consequents of `N` coefficients each, the
+    /// coefficients in rows of `N`: `Linear::eval`'s fold, unrolled.
+    #[inline(always)]
+    fn linear_rows<const N: usize>(&self, w: &[f64], x: &[f64]) -> (f64, f64) {
+        let Some(x) = x.first_chunk::<N>() else {
+            unreachable!("a linear consequent has at most one coefficient per input")
+        };
+        let mut sum_w = 0.0;
+        let mut sum_wz = 0.0;
+        for (link, row) in self.links.iter().zip(self.coefficients.chunks_exact(N)) {
+            let g = w[link.rule as usize];
+            let fired = g > 0.0;
+            let z = (0..N).fold(link.constant, |acc, i| acc + row[i] * x[i]);
+            let gz = g * z;
+            sum_w += if fired { g } else { 0.0 };
+            sum_wz += if fired { gz } else { 0.0 };
+        }
+        (sum_w, sum_wz)
     }
 
     /// The consequent of the output's link `link_idx` (indexed from its first link) at the
@@ -160,7 +209,8 @@ mod tests {
                 .collect(),
             coefficients: Vec::new(),
             weighted_sum,
-            branch_free: true,
+            finite_constants: true,
+            stride: 0,
         }
     }
 
@@ -173,10 +223,15 @@ mod tests {
         // A zero sum of products stays +0 past unfired negative constants.
         let k = constants(&[(0, 0.0), (1, -5.0)], true);
         assert_eq!(k.y(&[0.5, 0.0], &[]).to_bits(), 0.0f64.to_bits());
+        // An unfired infinite consequent adds nothing (not `0 * inf`, NaN).
+        let mut k = constants(&[(0, f64::INFINITY), (1, 2.0)], false);
+        k.finite_constants = false;
+        assert_eq!(k.y(&[0.0, 0.5], &[]), 2.0);
+        assert_eq!(k.y(&[f64::NAN, 0.5], &[]), 2.0);
     }
 
     #[test]
-    fn linear_consequents_of_unfired_rules_are_not_evaluated() {
+    fn linear_consequents_of_unfired_rules_add_nothing() {
         // z = 1 + 2 x0 - x1 for rule 0, z = inf * x0 for rule 1 (NaN at x0 = 0).
         let k = WeightedSugeno {
             links: vec![
@@ -193,10 +248,48 @@ mod tests {
             ],
             coefficients: vec![2.0, -1.0, f64::INFINITY],
             weighted_sum: false,
-            branch_free: false,
+            finite_constants: false,
+            stride: 0,
         };
         assert_eq!(k.y(&[0.5, 0.0], &[0.0, 3.0]), 1.0 + 2.0 * 0.0 - 3.0);
         assert!(k.y(&[0.5, 0.5], &[0.0, 3.0]).is_nan());
         assert!(k.y(&[0.0, 0.0], &[1.0, 1.0]).is_nan());
+    }
+
+    /// Rows of 1 to 4 coefficients, unrolled, give the general fold's bits, fired or not,
+    /// with infinite consequents.
+    #[test]
+    fn unrolled_rows_are_the_general_fold() {
+        let w = [0.3, 0.0, f64::NAN, 1.0, 0.7];
+        let x = [0.1, -7.5, 1e300, 3.0];
+        for n in 1..=MAX_UNROLLED {
+            let mut coefficients = Vec::new();
+            let links: Vec<SugenoLink> = (0..w.len() as u32)
+                .map(|rule| {
+                    let start = coefficients.len() as u32;
+                    coefficients.extend((0..n).map(|i| f64::from(rule) * 0.37 - i as f64 * 1.3));
+                    SugenoLink {
+                        rule,
+                        constant: 0.25 - f64::from(rule),
+                        coefficients: (start, coefficients.len() as u32),
+                    }
+                })
+                .collect();
+            let general = WeightedSugeno {
+                links,
+                coefficients,
+                weighted_sum: false,
+                finite_constants: false,
+                stride: 0,
+            };
+            let unrolled = WeightedSugeno {
+                stride: n,
+                ..general.clone()
+            };
+            for x in [&x[..], &[0.0, 0.0, 0.0, 0.0], &[1e300, 1e300, -1e300, 2.0]] {
+                let (a, b) = (general.y(&w, x), unrolled.y(&w, x));
+                assert_eq!(a.to_bits(), b.to_bits(), "{n} coefficients at {x:?}");
+            }
+        }
     }
 }
