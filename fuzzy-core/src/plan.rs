@@ -631,14 +631,16 @@ impl Plan {
     /// The route [`Plan::eval`] takes, from what the plan compiled (the one decision; see
     /// [`Route`]).
     pub(crate) fn choose_route(&self) -> Route {
+        let flat =
+            flat::FlatRules::of(self).map(|rules| Route::Flat(alloc::boxed::Box::new(rules)));
         if self.sparse.is_none() {
-            return match flat::FlatRules::of(self) {
-                Some(rules) => Route::Flat(alloc::boxed::Box::new(rules)),
-                None => Route::Dense,
-            };
+            return flat.unwrap_or(Route::Dense);
         }
+        // Skipping terms and rules costs a setup per point that a small system of cheap
+        // terms does not earn back.
+        let flat = flat.filter(|_| flat::outruns_skipping(self));
         let Some(table) = &self.table else {
-            return Route::Sparse;
+            return flat.unwrap_or(Route::Sparse);
         };
         let kernel = if let Some(kernel) = table.window_kernel(self) {
             TableKernel::Window(alloc::boxed::Box::new(kernel))
@@ -646,6 +648,8 @@ impl Plan {
             TableKernel::CosWindow(kernel)
         } else if table.has_pair_kernel() {
             TableKernel::Pair
+        } else if let Some(route) = flat {
+            return route;
         } else {
             TableKernel::Box
         };

@@ -98,6 +98,17 @@ impl FlatRules {
     }
 }
 
+/// The most rules a flat plan fires where the sparse and table routes could skip some.
+const MAX_RULES_OVER_SKIPPING: usize = 32;
+
+/// True when the flat route outruns the routes that skip inactive terms and rules: every
+/// slot grades inline (no general function, whose grading skipping saves) and the rules
+/// are few.
+pub(super) fn outruns_skipping(plan: &Plan) -> bool {
+    plan.rules.len() <= MAX_RULES_OVER_SKIPPING
+        && plan.slot_grades.iter().all(|kernel| kernel.is_inline())
+}
+
 /// The first slot and the norm of a program `Load first, (Load s, op)*` whose operations
 /// are all `And` or all `Or`; `None` for any other program.
 fn fold(program: &[Op], block: &BlockPlan) -> Option<(u32, Norm)> {

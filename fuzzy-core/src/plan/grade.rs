@@ -99,6 +99,11 @@ enum Kernel {
 }
 
 impl SlotKernel {
+    /// True unless the slot takes [`Kernel::General`].
+    pub(super) fn is_inline(&self) -> bool {
+        self.kernel != Kernel::General
+    }
+
     /// The grade of the kernel's function at a non-NaN `x`; `None` for
     /// [`Kernel::General`].
     #[inline(always)]
