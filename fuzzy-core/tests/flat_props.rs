@@ -1,6 +1,7 @@
 //! The flat route of type-1 weighted-average systems equals the dense route bit for bit:
 //! outputs, errors, reductions and the `previous` policy's state, on random systems of the
-//! class it serves and their near misses (hedged terms, `not`, mixed norms), with
+//! class it serves (hedged and negated terms included) and their near misses (`not` over a
+//! fold, mixed norms), with
 //! triangles, trapezoids, shoulders, Gaussians, bells, sigmoids and other shapes, constant
 //! and linear consequents of every length, weights, thresholds, and every input and output
 //! policy.
@@ -44,11 +45,22 @@ fn random_term(rng: &mut Rng, peak: f64) -> Mf {
     }
 }
 
-/// A fold of one norm over 1 to 4 terms, or (sometimes) a near miss.
+/// A fold of one norm over 1 to 4 terms (some hedged or negated), or (sometimes) a near
+/// miss: `not` or a mixed norm over a fold.
 fn random_antecedent(rng: &mut Rng, inputs: &[(InputId, usize)]) -> Antecedent {
     let leaf = |rng: &mut Rng| {
         let (input, n_terms) = inputs[rng.below(inputs.len())];
-        Antecedent::is(input, TermId(rng.below(n_terms)))
+        let term = TermId(rng.below(n_terms));
+        match rng.below(8) {
+            0 => {
+                let hedges = (0..1 + rng.below(2))
+                    .map(|_| rng.pick(&Hedge::ALL))
+                    .collect();
+                Antecedent::is_hedged(input, term, hedges)
+            }
+            1 => Antecedent::is(input, term).not(),
+            _ => Antecedent::is(input, term),
+        }
     };
     let n = 1 + rng.below(4);
     let or = rng.chance(0.3);
@@ -63,12 +75,6 @@ fn random_antecedent(rng: &mut Rng, inputs: &[(InputId, usize)]) -> Antecedent {
     match rng.below(12) {
         0 => antecedent.not(),
         1 => antecedent.and(leaf(rng).or(leaf(rng))),
-        2 => {
-            let (input, n_terms) = inputs[rng.below(inputs.len())];
-            let hedged =
-                Antecedent::is_hedged(input, TermId(rng.below(n_terms)), vec![Hedge::Very]);
-            antecedent.and(hedged)
-        }
         _ => antecedent,
     }
 }

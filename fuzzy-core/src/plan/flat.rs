@@ -14,8 +14,14 @@ use super::*;
 #[derive(Clone, Debug)]
 pub(crate) struct FlatRules {
     rules: Vec<FlatRule>,
-    /// The slots each rule folds after its second, concatenated.
+    /// The slots each rule folds after its second, concatenated. Slots from the plan's
+    /// slot count on are the derived grades, in order.
     rest: Vec<u32>,
+    /// The grades of hedged and negated terms, computed once per point after the slots'.
+    derived: Vec<Derived>,
+    /// The hedges and `not`s of the derived grades, each one's in program order,
+    /// concatenated.
+    modifiers: Vec<Op>,
     /// True when every block keeps every strength (no threshold).
     keep_all: bool,
 }
@@ -35,8 +41,15 @@ struct FlatRule {
 /// The second term of a rule of one term.
 const NO_TERM: u32 = u32::MAX;
 
-/// The norm a rule folds.
+/// A derived grade: the grade of `slot` with `modifiers[start..end]` applied in order.
 #[derive(Clone, Copy, Debug)]
+struct Derived {
+    slot: u32,
+    modifiers: (u32, u32),
+}
+
+/// The norm a rule folds.
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum Norm {
     And(TNorm),
     Or(SNorm),
@@ -54,8 +67,9 @@ impl Norm {
 
 impl FlatRules {
     /// The rules of `plan` when the plan is one [`Route::Flat`] serves: type 1, every rule
-    /// a fold of one norm (a term, an `and` chain or an `or` chain, unhedged and without
-    /// `not`), every block activated by `General` or a threshold. `None` otherwise.
+    /// a fold of one norm over its terms (a term, an `and` chain or an `or` chain; a term
+    /// may have hedges and `not`s of its own), every block activated by `General` or a
+    /// threshold. `None` otherwise.
     pub(super) fn of(plan: &Plan) -> Option<FlatRules> {
         if plan.kind != SystemType::Type1 {
             return None;
@@ -63,6 +77,8 @@ impl FlatRules {
         let mut flat = FlatRules {
             rules: Vec::with_capacity(plan.rules.len()),
             rest: Vec::new(),
+            derived: Vec::new(),
+            modifiers: Vec::new(),
             keep_all: plan
                 .blocks
                 .iter()
@@ -77,12 +93,9 @@ impl FlatRules {
             }
             for rule in &plan.rules[block.rules.start as usize..block.rules.end as usize] {
                 let program = &plan.ops[rule.ops.start as usize..rule.ops.end as usize];
-                let (first, norm) = fold(program, block)?;
-                let mut others = program[1..].chunks(2).map(|pair| match pair[0] {
-                    Op::Load(slot) => slot,
-                    _ => unreachable!("`fold` checked the program"),
-                });
-                let second = others.next().unwrap_or(NO_TERM);
+                let (terms, norm) = flat.fold(program, block, plan.slot_grades.len())?;
+                let mut others = terms[1..].iter().copied();
+                let (first, second) = (terms[0], others.next().unwrap_or(NO_TERM));
                 let start = flat.rest.len() as u32;
                 flat.rest.extend(others);
                 flat.rules.push(FlatRule {
@@ -109,31 +122,61 @@ pub(super) fn outruns_skipping(plan: &Plan) -> bool {
         && plan.slot_grades.iter().all(|kernel| kernel.is_inline())
 }
 
-/// The first slot and the norm of a program `Load first, (Load s, op)*` whose operations
-/// are all `And` or all `Or`; `None` for any other program.
-fn fold(program: &[Op], block: &BlockPlan) -> Option<(u32, Norm)> {
-    let (&Op::Load(first), rest) = program.split_first()? else {
-        return None;
-    };
-    let mut norm = Norm::And(block.and);
-    let mut ors = None;
-    if rest.len() % 2 != 0 {
-        return None;
-    }
-    for pair in rest.chunks(2) {
-        let or = match pair {
-            [Op::Load(_), Op::And] => false,
-            [Op::Load(_), Op::Or] => true,
-            _ => return None,
-        };
-        if *ors.get_or_insert(or) != or {
-            return None;
+impl FlatRules {
+    /// The terms (slots, or derived grades numbered from `n_slots`) and the norm of a
+    /// program that folds one norm over its terms: `term (term op)*`, where a term is
+    /// `Load s` followed by any hedges and `not`s, and every `op` is `And` or every one
+    /// `Or`; `None` for any other program.
+    fn fold(
+        &mut self,
+        program: &[Op],
+        block: &BlockPlan,
+        n_slots: usize,
+    ) -> Option<(Vec<u32>, Norm)> {
+        let mut terms = Vec::new();
+        let mut norm = None;
+        let mut ops = program.iter().peekable();
+        while let Some(&op) = ops.next() {
+            let Op::Load(slot) = op else {
+                return None;
+            };
+            let start = self.modifiers.len() as u32;
+            while let Some(&&op @ (Op::Hedge(_) | Op::Not)) = ops.peek() {
+                self.modifiers.push(op);
+                ops.next();
+            }
+            let end = self.modifiers.len() as u32;
+            if start == end {
+                terms.push(slot);
+            } else {
+                terms.push((n_slots + self.derived.len()) as u32);
+                self.derived.push(Derived {
+                    slot,
+                    modifiers: (start, end),
+                });
+            }
+            if terms.len() > 1 {
+                let this = match ops.next() {
+                    Some(Op::And) => Norm::And(block.and),
+                    Some(Op::Or) => Norm::Or(block.or),
+                    _ => return None,
+                };
+                if *norm.get_or_insert(this) != this {
+                    return None;
+                }
+            }
         }
-        if or {
-            norm = Norm::Or(block.or);
-        }
+        Some((terms, norm.unwrap_or(Norm::And(block.and))))
     }
-    Some((first, norm))
+}
+
+/// How many derived grades a flat plan of `plan` can have at most: one per term of a rule
+/// with hedges or `not`s (sizes [`Scratch`]'s grades whatever the route).
+pub(super) fn max_derived(plan: &Plan) -> usize {
+    plan.ops
+        .windows(2)
+        .filter(|pair| matches!(pair[0], Op::Load(_)) && matches!(pair[1], Op::Hedge(_) | Op::Not))
+        .count()
 }
 
 impl Plan {
@@ -177,6 +220,21 @@ impl Plan {
                 None => self.grade_general(slot, x).upper,
             };
         }
+        if !flat.derived.is_empty() {
+            let (mu, derived) = scratch.mu_hi.split_at_mut(self.slot_grades.len());
+            for (d, grade) in flat.derived.iter().zip(derived) {
+                // `Plan::rule_grade_type1`'s operations on a point.
+                let modifiers = &flat.modifiers[d.modifiers.0 as usize..d.modifiers.1 as usize];
+                *grade = modifiers
+                    .iter()
+                    .fold(mu[d.slot as usize], |g, op| match *op {
+                        Op::Hedge(hedge) => hedge.apply(g),
+                        Op::Not => 1.0 - g,
+                        _ => unreachable!("`FlatRules::fold` keeps hedges and `not`s only"),
+                    });
+            }
+        }
+        let mu = scratch.mu_hi.as_slice();
         // Type-1 inference reads the upper strengths only.
         let w = &mut scratch.w_hi[..flat.rules.len()];
         for (rule, w) in flat.rules.iter().zip(w.iter_mut()) {

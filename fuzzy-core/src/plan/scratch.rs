@@ -75,7 +75,8 @@ impl Scratch {
         Scratch {
             x: vec![0.0; plan.inputs.len()],
             mu_lo: vec![0.0; n_slots],
-            mu_hi: vec![0.0; n_slots],
+            // The flat route keeps its hedged and negated grades after the slots'.
+            mu_hi: vec![0.0; n_slots + super::flat::max_derived(plan)],
             stack_lo: vec![0.0; plan.max_stack.max(1)],
             stack_hi: vec![0.0; plan.max_stack.max(1)],
             w_lo: vec![0.0; n_rules],
