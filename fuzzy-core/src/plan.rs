@@ -261,9 +261,6 @@ pub(crate) struct BlockPlan {
     /// The strengths a type-1 block keeps as they are computed: its threshold, or every
     /// strength under the other activations.
     pub(crate) keep: fire::Keep,
-    /// True when every rule of the block has a short form other than
-    /// [`ShortForm::Program`].
-    pub(crate) short_only: bool,
     pub(crate) rules: Range<u32>,
 }
 

@@ -98,15 +98,11 @@ impl Compiler {
                     short,
                 });
             }
-            let block_rules = &rules[first as usize..];
             blocks.push(BlockPlan {
                 and: block.and,
                 or: block.or,
                 activation: block.activation,
                 keep: super::fire::Keep::of(block.activation),
-                short_only: block_rules
-                    .iter()
-                    .all(|rule| rule.short != ShortForm::Program),
                 rules: first..rules.len() as u32,
             });
         }

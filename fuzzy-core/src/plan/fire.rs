@@ -60,40 +60,13 @@ impl Plan {
     /// whole block afterwards.
     #[inline]
     fn fire_block_type1(&self, block: &BlockPlan, scratch: &mut Scratch) {
-        if block.short_only {
-            self.fire_short_rules_type1(block, scratch);
-        } else {
-            self.fire_long_rules_type1(block, scratch);
-        }
+        self.fire_long_rules_type1(block, scratch);
         if !matches!(
             block.activation,
             Activation::General | Activation::Threshold { .. }
         ) {
             let range = block.rules.start as usize..block.rules.end as usize;
             activate(block.activation, range, scratch);
-        }
-    }
-
-    /// The strengths of a type-1 block whose rules all have short forms: one grade, or
-    /// one norm of two, dispatched per rule (a predictable jump), which costs less than
-    /// the setup of a loop per pair of norms on the few rules of a small system.
-    #[inline]
-    fn fire_short_rules_type1(&self, block: &BlockPlan, scratch: &mut Scratch) {
-        let range = block.rules.start as usize..block.rules.end as usize;
-        let rules = &self.rules[range.clone()];
-        let mu = scratch.mu_hi.as_slice();
-        let w_lo = &mut scratch.w_lo[range.clone()];
-        let w_hi = &mut scratch.w_hi[range];
-        for ((rule, lo), hi) in rules.iter().zip(w_lo).zip(w_hi) {
-            let grade = match rule.short {
-                ShortForm::Load(a) => mu[a as usize],
-                ShortForm::And(a, b) => block.and.apply(mu[a as usize], mu[b as usize]),
-                ShortForm::Or(a, b) => block.or.apply(mu[a as usize], mu[b as usize]),
-                ShortForm::Program => unreachable!("a block of short forms has no program"),
-            };
-            let w = block.keep.apply(rule.weight * grade);
-            *lo = w;
-            *hi = w;
         }
     }
 
