@@ -25,16 +25,7 @@ use fuzzy_toolkit::cli::codegen::verify::{self, Unit};
 const POINTS: usize = 10_000;
 
 /// Systems the generator refuses today, with the feature its error names.
-const KNOWN_GAPS: &[(&str, &str)] = &[
-    (
-        "fuzzylite/takagi-sugeno/approximation.fis",
-        "formula consequents",
-    ),
-    (
-        "fuzzylite/takagi-sugeno/approximation.fll",
-        "formula consequents",
-    ),
-];
+const KNOWN_GAPS: &[(&str, &str)] = &[];
 
 /// Systems whose f32 code exceeds the share of rounding decisions, and why.
 const KNOWN_F32_GAPS: &[(&str, &str)] = &[
@@ -337,6 +328,69 @@ fn activations_and_previous_match_the_engine() {
                     report.summary(float)
                 ));
             }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// A system whose formulas call every function and operator of `Formula`, read the firing
+/// degree, earlier outputs (this evaluation's values) and their own and later outputs (the
+/// previous evaluation's, through the state), in both languages and precisions on
+/// `POINTS` points in one stream: f64 bit for bit, f32 within its bound.
+const FORMULAS: &str = "
+system \"formulas\" { type = type1 }
+input a in [-3, 3] { all = trap(-10, -3, 3, 10) }
+input b in [-3, 3] { all = trap(-10, -3, 3, 10) }
+output trig in [-1, 1] { f = formula(sin(a) + cos(b) * tan(a) - atan(b) + asin(a / 3) + acos(b / 3)) }
+output hyperbolic in [-1, 1] { f = formula(sinh(a) - cosh(b) + tanh(a * b) + asinh(a) + acosh(b + 1.5) + atanh(a / 2.5)) }
+output logs in [-1, 1] { f = formula(exp(a) + log(b + 2) + log10(abs(a)) + log2(b * b) + log1p(a + 1)) }
+output rounding in [-1, 1] { f = formula(floor(a * 2) + ceil(b * 3) + round(a * b) + fabs(b) + sqrt(b + 2)) }
+output powers in [-1, 1] { f = formula(pow(abs(a), b) + a ^ 2 ^ 0.5 + atan2(a, b) + fmod(a * 5, b) + (a * 7) % 2 - ~b) }
+output extremes in [-1, 1] { f = formula(min(a, b) + 2 * max(a, b) + min(log(a), b) + max(a, log(b)) + min(log(a), log(b))) }
+output compare in [0, 64] { f = formula(gt(a, b) + 2 * ge(a, b) + 4 * eq(a, round(a)) + 8 * neq(a, b) + 16 * le(a, 1) + 32 * lt(b, a * 1.0000001)) }
+output logic in [0, 8] { f = formula((gt(a, 0) and lt(b, 0)) + 2 * (gt(a, 1) or eq(b, b)) + 4 * !(gt(a, 0)) + !0.5) }
+output degree in [-3, 3] { f = formula(x * a + x) }
+output earlier in [-10, 10] { f = formula(trig - logic * degree) }
+output counter in [0, 4] {
+  default = 0
+  f = formula(0.5 * counter + 1 + 0.1 * min(abs(last), 1))
+}
+output last in [-10, 10] {
+  default = previous
+  f = formula(counter - a * b)
+}
+rules {
+  if a is all and b is all then trig is f, hyperbolic is f, logs is f, rounding is f, powers is f,
+    extremes is f, compare is f, logic is f, degree is f, earlier is f, counter is f, last is f
+}
+";
+
+#[test]
+fn formulas_match_the_engine() {
+    let system = fuzzy_dsl::load_str(FORMULAS, "formulas.fz", &[])
+        .unwrap_or_else(|e| panic!("formulas.fz: {e}"));
+    let variants = [Loaded {
+        name: "formulas.fz".to_string(),
+        system,
+    }];
+    let mut failures = Vec::new();
+    for (lang, float) in [
+        (Lang::C, Float::F64),
+        (Lang::C, Float::F32),
+        (Lang::Rust, Float::F64),
+        (Lang::Rust, Float::F32),
+    ] {
+        let reports = run(lang, float, &variants, POINTS);
+        for (s, report) in variants.iter().zip(&reports) {
+            let f64_exact = float == Float::F32 || report.n_identical == report.n_values;
+            if !report.within_bound(float) || !f64_exact {
+                failures.push(format!(
+                    "{lang:?} {float:?} {}: {}",
+                    s.name,
+                    report.summary(float)
+                ));
+            }
+            println!("{lang:?} {float:?} {}: {}", s.name, report.summary(float));
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

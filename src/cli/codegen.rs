@@ -586,22 +586,40 @@ pub mod verify {
                 let mut shim = String::from("#![allow(missing_docs)]\n");
                 for (f, g) in [
                     ("exp", "exp"),
-                    ("pow", "powf"),
                     ("sqrt", "sqrt"),
+                    ("sin", "sin"),
                     ("cos", "cos"),
+                    ("tan", "tan"),
+                    ("asin", "asin"),
+                    ("acos", "acos"),
+                    ("atan", "atan"),
+                    ("sinh", "sinh"),
+                    ("cosh", "cosh"),
+                    ("tanh", "tanh"),
                     ("log", "ln"),
+                    ("log10", "log10"),
+                    ("log2", "log2"),
+                    ("log1p", "ln_1p"),
+                    ("floor", "floor"),
+                    ("ceil", "ceil"),
+                    ("round", "round"),
+                ] {
+                    let _ = writeln!(shim, "#[inline] pub fn {f}(x: f64) -> f64 {{ x.{g}() }}");
+                    let _ = writeln!(shim, "#[inline] pub fn {f}f(x: f32) -> f32 {{ x.{g}() }}");
+                }
+                for (f, g) in [
+                    ("pow", "powf"),
+                    ("atan2", "atan2"),
+                    ("hypot", "hypot"),
+                    ("copysign", "copysign"),
                 ] {
                     let _ = writeln!(
                         shim,
-                        "#[inline] pub fn {f}(x: f64{}) -> f64 {{ x.{g}({}) }}",
-                        if f == "pow" { ", y: f64" } else { "" },
-                        if f == "pow" { "y" } else { "" }
+                        "#[inline] pub fn {f}(x: f64, y: f64) -> f64 {{ x.{g}(y) }}"
                     );
                     let _ = writeln!(
                         shim,
-                        "#[inline] pub fn {f}f(x: f32{}) -> f32 {{ x.{g}({}) }}",
-                        if f == "pow" { ", y: f32" } else { "" },
-                        if f == "pow" { "y" } else { "" }
+                        "#[inline] pub fn {f}f(x: f32, y: f32) -> f32 {{ x.{g}(y) }}"
                     );
                 }
                 let shim_path = write("libm.rs", &shim)?;

@@ -78,6 +78,20 @@ impl Syntax for C {
         text
     }
 
+    fn count_table(&self, name: &str, values: &[usize]) -> String {
+        let values: Vec<String> = values.iter().map(usize::to_string).collect();
+        let mut text = format!("static const size_t {name}[{}] = {{\n", values.len());
+        for chunk in values.chunks(12) {
+            let _ = writeln!(text, "    {},", chunk.join(", "));
+        }
+        text.push_str("};\n");
+        text
+    }
+
+    fn sign_negative(&self, value: &str) -> String {
+        format!("(signbit({value}) != 0)")
+    }
+
     fn if_open(&self, cond: &str) -> String {
         format!("if ({cond}) {{")
     }
@@ -175,7 +189,7 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
             "state, ",
             format!(
                 "/* The state between calls: the previous outputs, which the no-fire policy\n   \
-                 'previous' reads. */\n\
+                 'previous' and formulas reading outputs not yet computed read. */\n\
                  typedef struct {{ {t} previous[{upper}_OUTPUTS]; }} {name}_state;\n\n\
                  /* Resets a state: no previous output yet (NaN). */\n\
                  void {name}_state_init({name}_state *state);\n\n"

@@ -31,7 +31,7 @@ impl<'a> Gen<'a> {
             format!("p_lo{k}"),
             format!("p_hi{k}"),
         );
-        // Consequent intervals of the terms (constants, linear, interval linear).
+        // Consequent intervals of the terms (constants, linear, interval linear, formulas).
         let consequent = |g: &mut Gen<'_>, term: usize| -> Result<(String, String), CodegenError> {
             Ok(match &terms[term].set {
                 OutputSet::Constant(c) => (g.num(c.lower), g.num(c.upper)),
@@ -51,6 +51,14 @@ impl<'a> Gen<'a> {
                         g.syntax.select(&format!("{b} < {a}"), &b, &a),
                         g.syntax.select(&format!("{b} < {a}"), &a, &b),
                     )
+                }
+                OutputSet::Formula(f) => {
+                    // IT2 formulas never read the firing degree (checked when built).
+                    let v = g.body.fresh("fx");
+                    let nan = g.syntax.nan(g.float);
+                    let e = g.formula(f, k, &nan);
+                    g.body.let_(&v, &e);
+                    (v.clone(), v)
                 }
                 _ => return Err(unsupported("this consequent in a centre-of-sets output")),
             })

@@ -92,7 +92,7 @@ impl<'a> Gen<'a> {
     }
 
     /// A type-1 term's crisp conclusion at strength `g`: the constant, the linear function,
-    /// or the Tsukamoto inverse.
+    /// the formula (reading `g` as its firing degree), or the Tsukamoto inverse.
     pub(super) fn term_value(
         &mut self,
         k: usize,
@@ -104,6 +104,7 @@ impl<'a> Gen<'a> {
         Ok(match set {
             OutputSet::Constant(c) => self.num(c.lower),
             OutputSet::Linear(l) => self.linear(l),
+            OutputSet::Formula(f) => self.formula(f, k, g),
             OutputSet::Set(mf) if method == OutputMethod::Tsukamoto => {
                 self.tsukamoto(mf.upper(), g)?
             }

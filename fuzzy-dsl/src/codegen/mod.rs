@@ -23,6 +23,7 @@
 mod c;
 mod cos;
 mod fire;
+mod formula;
 mod grade;
 mod infer;
 mod norm;
@@ -122,7 +123,8 @@ pub struct Generated {
     /// `libm` crate).
     pub uses_math: bool,
     /// True when the code keeps state between calls (an output with the no-fire policy
-    /// `previous`): C's `NAME_eval` then takes a `NAME_state *`, Rust's `eval` a
+    /// `previous`, or a formula reading its own output or a later one, which is the
+    /// previous evaluation's value): C's `NAME_eval` then takes a `NAME_state *`, Rust's `eval` a
     /// `&mut State`.
     pub stateful: bool,
 }
@@ -252,7 +254,8 @@ pub fn generate(system: &System, options: &Options) -> Result<Generated, Codegen
         stateful: system
             .outputs()
             .iter()
-            .any(|o| o.no_fire == NoFire::Previous),
+            .any(|o| o.no_fire == NoFire::Previous)
+            || formula::reads_later_outputs(&system),
     };
     gen.body_of_eval()?;
     let header_lines = gen.header(options, &name);
@@ -307,7 +310,7 @@ struct Gen<'a> {
     tables: String,
     uses_math: bool,
     n_tables: usize,
-    /// True when an output's no-fire policy reads the previous outputs.
+    /// True when an output's no-fire policy or a formula reads the previous outputs.
     stateful: bool,
 }
 
@@ -565,6 +568,34 @@ rules { if x is lo then y is a  if x is hi then y is b }";
             generate(&system(), &options),
             Err(CodegenError::BadName(_))
         ));
+    }
+
+    #[test]
+    fn formulas_are_expressions() {
+        let source = "input a in [-3, 3] { all = trap(-10, -3, 3, 10) }
+output o in [-1, 1] { f = formula(asinh(a) + gt(a, 1) + min(a, 2) + a % 2) }
+output p in [-1, 1] { f = formula(o * x + p) }
+rules { if a is all then o is f, p is f }";
+        let s = crate::load_str(source, "f.fz", &[]).expect("valid");
+        let c = generate(&s, &Options::new(Lang::C, Float::F64, "f.fz")).expect("ok");
+        let text = &c.files[1].1;
+        // Only the helpers the formulas call, `fz_eq` before the comparison calling it.
+        assert!(text.contains("static double fz_asinh(double x) {"));
+        let (eq, gt) = (
+            text.find("fz_eq(double a").unwrap(),
+            text.find("fz_gt(").unwrap(),
+        );
+        assert!(eq < gt);
+        assert!(!text.contains("fz_lt") && !text.contains("fz_not"));
+        assert!(text.contains("fmod(x0, 2e0)"));
+        // An earlier output is this evaluation's, the output itself the previous one's.
+        assert!(text.contains("(y0 * w_0) + state->previous[1]"), "{text}");
+        assert!(c.stateful && c.uses_math);
+        let r = generate(&s, &Options::new(Lang::Rust, Float::F32, "f.fz")).expect("ok");
+        let text = &r.files[0].1;
+        assert!(text.contains("libm::copysignf(libm::log1pf("));
+        assert!(text.contains("(x0 % 2e0_f32)"), "Rust's % is C's fmod");
+        assert!(text.contains("state.previous[1]"));
     }
 
     #[test]

@@ -77,6 +77,20 @@ impl Syntax for Rust {
         text
     }
 
+    fn count_table(&self, name: &str, values: &[usize]) -> String {
+        let values: Vec<String> = values.iter().map(usize::to_string).collect();
+        let mut text = format!("static {name}: [usize; {}] = [\n", values.len());
+        for chunk in values.chunks(12) {
+            let _ = writeln!(text, "    {},", chunk.join(", "));
+        }
+        text.push_str("];\n");
+        text
+    }
+
+    fn sign_negative(&self, value: &str) -> String {
+        format!("({value}).is_sign_negative()")
+    }
+
     fn if_open(&self, cond: &str) -> String {
         format!("if {cond} {{")
     }
@@ -174,7 +188,8 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
             "state, ",
             format!(
                 "/// The state between calls: the previous outputs, which the no-fire policy\n\
-                 /// 'previous' reads. One state per stream of points.\n\
+                 /// 'previous' and formulas reading outputs not yet computed read. One state\n\
+                 /// per stream of points.\n\
                  #[derive(Clone, Copy, Debug)]\n\
                  pub struct State {{\n    previous: [{t}; OUTPUTS],\n}}\n\n\
                  impl State {{\n    \

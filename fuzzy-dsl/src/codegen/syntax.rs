@@ -38,6 +38,10 @@ pub(crate) trait Syntax {
     fn declare_count_array(&self, name: &str, n: usize) -> String;
     /// A constant table of numbers at file scope.
     fn table(&self, name: &str, values: &[String], float: Float) -> String;
+    /// A constant table of counts at file scope.
+    fn count_table(&self, name: &str, values: &[usize]) -> String;
+    /// True when a number's sign bit is set (`signbit`, `is_sign_negative`).
+    fn sign_negative(&self, value: &str) -> String;
     /// `if (cond) {`, `} else if (cond) {`, `} else {`.
     fn if_open(&self, cond: &str) -> String;
     fn else_if(&self, cond: &str) -> String;

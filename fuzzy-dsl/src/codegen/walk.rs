@@ -122,15 +122,6 @@ impl<'a> Gen<'a> {
             let method = output
                 .method()
                 .map_err(|e| CodegenError::Invalid(e.to_string()))?;
-            for term in output.terms() {
-                if let OutputSet::Formula(_) = term.set {
-                    return Err(unsupported(format!(
-                        "formula consequents (term '{}' of output '{}')",
-                        term.name,
-                        output.name()
-                    )));
-                }
-            }
             if method == OutputMethod::Mamdani
                 && matches!(output.integration, Integration::Exact { .. })
                 && s.kind() == SystemType::Type1
