@@ -396,6 +396,109 @@ fn formulas_match_the_engine() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
+/// The second variant of each system in [`exact_defuzzification_matches_the_engine`].
+const SWAPPED: &str =
+    ", centroid and bisector swapped, the first block again with the other implication";
+
+/// Closed-form defuzzification: every type-1 system of the corpora and controllers with a
+/// Mamdani output, with exact integration set on its Mamdani outputs (no corpus system asks
+/// for it), and each of those again with the other of centroid and bisector and a copy of
+/// its first rule block under the other of min and product implication. Outputs the
+/// closed form covers are generated as it, the others keep their sampled grid, as in the
+/// engine. Both languages and precisions, `POINTS` points each: f64 bit for bit, f32
+/// within its bound.
+#[test]
+fn exact_defuzzification_matches_the_engine() {
+    use fuzzy_core::system::{OutputMethod, SystemType};
+    use fuzzy_core::{Defuzzifier, Integration, OutputId, TNorm};
+    let (systems, _) = load_all();
+    let mut variants = Vec::new();
+    for s in systems
+        .iter()
+        .filter(|s| s.system.kind() == SystemType::Type1)
+    {
+        let mamdani: Vec<usize> = (0..s.system.outputs().len())
+            .filter(|&k| s.system.outputs()[k].method().ok() == Some(OutputMethod::Mamdani))
+            .collect();
+        if mamdani.is_empty() {
+            continue;
+        }
+        for swap in [false, true] {
+            let mut system = s.system.clone();
+            for &k in &mamdani {
+                let output = system.output_mut(OutputId(k)).expect("an output");
+                output.integration = Integration::Exact {
+                    fallback: output.integration.resolution(),
+                };
+                if swap {
+                    output.defuzzifier = match output.defuzzifier {
+                        Defuzzifier::Centroid => Defuzzifier::Bisector,
+                        Defuzzifier::Bisector => Defuzzifier::Centroid,
+                        other => other,
+                    };
+                }
+            }
+            if swap {
+                // Links of min and product implication in one output: no grouping by term.
+                let mut block = system.blocks()[0].clone();
+                block.implication = match block.implication {
+                    TNorm::Product => TNorm::Minimum,
+                    _ => TNorm::Product,
+                };
+                system.add_block(block).expect("a copy of a valid block");
+            }
+            variants.push(Loaded {
+                name: format!(
+                    "{} with exact integration{}",
+                    s.name,
+                    if swap { SWAPPED } else { "" }
+                ),
+                system,
+            });
+        }
+    }
+    // How many outputs take the closed form, by the header line the generator writes.
+    let mut closed = 0;
+    for v in &variants {
+        let g = generate(&v.system, &Options::new(Lang::C, Float::F64, &v.name)).expect("ok");
+        closed += g.files[1].1.matches("closed-form").count();
+    }
+    assert!(
+        closed >= 40,
+        "{closed} outputs in closed form in {} variants",
+        variants.len()
+    );
+    let mut failures = Vec::new();
+    for (lang, float) in [
+        (Lang::C, Float::F64),
+        (Lang::C, Float::F32),
+        (Lang::Rust, Float::F64),
+        (Lang::Rust, Float::F32),
+    ] {
+        let reports = run(lang, float, &variants, POINTS);
+        let (mut largest, mut identical, mut values) = (0.0f64, 0, 0);
+        for (s, report) in variants.iter().zip(&reports) {
+            let f64_exact = float == Float::F32 || report.n_identical == report.n_values;
+            if !report.within_bound(float) || !f64_exact {
+                failures.push(format!(
+                    "{lang:?} {float:?} {}: {}",
+                    s.name,
+                    report.summary(float)
+                ));
+            }
+            largest = largest.max(report.max_diff);
+            identical += report.n_identical;
+            values += report.n_values;
+        }
+        println!(
+            "{lang:?} {float:?}: {} variants ({closed} outputs in closed form) x {POINTS} \
+             points, {identical} of {values} values bit for bit, largest difference {largest:e}",
+            variants.len()
+        );
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
 /// The generated Rust builds in a `#![no_std]` crate: nothing but `core` and `libm`.
 #[test]
 fn generated_rust_is_no_std() {

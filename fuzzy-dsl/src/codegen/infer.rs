@@ -299,6 +299,10 @@ impl<'a> Gen<'a> {
         links: &[Link<'_>],
         y: &str,
     ) -> Result<(), CodegenError> {
+        if let Some(plan) = self.exact_plan(k, links) {
+            self.mamdani_exact(k, links, &plan, y);
+            return Ok(());
+        }
         let output = &self.system.outputs()[k];
         let aggregation = output.aggregation.unwrap_or(SNorm::Maximum);
         let (grid, n) = self.grid(k);

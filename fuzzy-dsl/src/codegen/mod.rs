@@ -22,6 +22,7 @@
 
 mod c;
 mod cos;
+mod exact;
 mod fire;
 mod formula;
 mod grade;
@@ -421,7 +422,7 @@ impl<'a> Gen<'a> {
                 NanInput::Error => " (the engine's try_eval reports an error)",
             }
         ));
-        for output in s.outputs() {
+        for (k, output) in s.outputs().iter().enumerate() {
             let method = output.method().ok();
             let how = match method {
                 Some(OutputMethod::Sugeno) if self.two() => {
@@ -432,6 +433,16 @@ impl<'a> Gen<'a> {
                 }
                 Some(OutputMethod::Tsukamoto) => {
                     format!("Tsukamoto, {}", output.defuzzifier.name())
+                }
+                Some(OutputMethod::Mamdani)
+                    if !self.two() && self.exact_plan(k, &self.links(k)).is_some() =>
+                {
+                    format!(
+                        "Mamdani, closed-form {} of the piecewise-linear aggregated set, \
+                         aggregation {:?}",
+                        output.defuzzifier.name(),
+                        output.aggregation.unwrap_or(SNorm::Maximum)
+                    )
                 }
                 Some(OutputMethod::Mamdani) => {
                     let sampling = match output.integration.points() {
@@ -596,6 +607,39 @@ rules { if a is all then o is f, p is f }";
         assert!(text.contains("libm::copysignf(libm::log1pf("));
         assert!(text.contains("(x0 % 2e0_f32)"), "Rust's % is C's fmod");
         assert!(text.contains("state.previous[1]"));
+    }
+
+    #[test]
+    fn exact_integration_is_the_closed_form_where_the_engine_takes_it() {
+        let source = "input a in [0, 1] { lo = tri(-1, 0, 1) hi = trap(0, 1, 2, 3) }
+output y in [0, 1] {
+  defuzzify = bisector(exact)
+  aggregation = max
+  s = tri(0, 0.2, 0.6)
+  t = rect(0.4, 0.9)
+}
+output z in [0, 1] {
+  defuzzify = centroid(exact, resolution = 101)
+  aggregation = max
+  g = gauss(0.5, 0.1)
+}
+rules { if a is lo then y is s, z is g  if a is hi then y is t }";
+        let s = crate::load_str(source, "e.fz", &[]).expect("valid");
+        for lang in [Lang::C, Lang::Rust] {
+            let g = generate(&s, &Options::new(lang, Float::F64, "e.fz")).expect("ok");
+            let text = g.files.last().expect("a file").1.as_str();
+            assert!(text.contains(
+                "Output 'y' in [0, 1]: Mamdani, closed-form bisector of the piecewise-linear \
+                 aggregated set"
+            ));
+            assert!(
+                text.contains("partial_area("),
+                "the bisector's partial area"
+            );
+            // A Gaussian has no vertices: the sampled grid, as in the engine.
+            assert!(text.contains("Output 'z' in [0, 1]: Mamdani, 101 samples"));
+            assert!(g.uses_math);
+        }
     }
 
     #[test]

@@ -115,23 +115,13 @@ impl<'a> Gen<'a> {
         live
     }
 
-    /// Refuses what the generator does not cover, naming it.
+    /// Refuses outputs without a method before anything is written; what the generator
+    /// does not cover is refused, named, where the walk meets it.
     pub(super) fn check_supported(&self) -> Result<(), CodegenError> {
-        let s = self.system;
-        for output in s.outputs() {
-            let method = output
+        for output in self.system.outputs() {
+            output
                 .method()
                 .map_err(|e| CodegenError::Invalid(e.to_string()))?;
-            if method == OutputMethod::Mamdani
-                && matches!(output.integration, Integration::Exact { .. })
-                && s.kind() == SystemType::Type1
-            {
-                return Err(unsupported(format!(
-                    "closed-form (exact) defuzzification (output '{}')",
-                    output.name()
-                )));
-            }
-            let _ = method;
         }
         Ok(())
     }
