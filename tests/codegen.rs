@@ -6,13 +6,16 @@
 //! `Plan::eval` through `fuzzy codegen --check`'s own machinery.
 //!
 //! Beside them: every IT2 system under every type reducer, the activation methods and the
-//! `previous` no-fire policy on the FPD controllers, and the generated Rust in a `no_std`
-//! crate. Every harness also runs `eval_batch` over columns and requires `eval`'s bits.
+//! `previous` no-fire policy on the FPD controllers, a system whose formulas call every
+//! function and operator, the type-1 Mamdani systems with closed-form (exact)
+//! defuzzification, and the generated Rust in a `no_std` crate. Every harness also runs
+//! `eval_batch` over columns and requires `eval`'s bits.
 //!
 //! f64 must be within `F64_BOUND` (1e-12 relative) everywhere; it is bit for bit here,
 //! since C's libm and the engine's are the same. f32 must be within `F32_BOUND` of
 //! max(range, |y|) but for at most `F32_DECISIONS` of the values. The systems the generator
-//! refuses are listed with the feature it names, so the test fails when the list changes.
+//! refuses are listed with the feature it names (none today), so the test fails when the
+//! list changes.
 //!
 //! Needs `cc` and `rustc` on the path (both are there wherever this workspace builds).
 
