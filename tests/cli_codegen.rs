@@ -101,27 +101,84 @@ fn check_prints_the_largest_difference() {
 
 #[test]
 fn refuses_what_it_cannot_generate() {
+    // What the engine does not compile is not generated either, and nothing is written.
+    let dir = out_dir("refused");
+    std::fs::create_dir_all(&dir).expect("temporary directory");
+    let source = dir.join("tsukamoto_it2.fz");
+    std::fs::write(
+        &source,
+        "system \"t\" { type = it2 }
+input a in [0, 1] { lo = tri(-1, 0, 1) hi = tri(0, 1, 2) }
+output y in [0, 1] { defuzzify = wtaver  up = ramp(0, 1)  down = ramp(1, 0) }
+rules { if a is lo then y is down  if a is hi then y is up }
+",
+    )
+    .expect("write the system");
+    let target = dir.join("out");
+    let run = fuzzy(
+        &[
+            "codegen",
+            source.to_str().expect("utf-8 path"),
+            "--lang",
+            "c",
+            "-o",
+            target.to_str().expect("utf-8 path"),
+        ],
+        None,
+    );
+    assert_eq!(run.code, 1);
+    assert!(
+        run.stderr.contains(
+            "invalid system: output 'y': Tsukamoto inference is implemented for type-1 systems only"
+        ),
+        "{}",
+        run.stderr
+    );
+    assert!(!target.exists());
+    let _ = std::fs::remove_dir_all(&dir);
+    // A name that is not an identifier is a usage error.
     let run = fuzzy(
         &[
             "codegen",
             "tests/data/conformance/fuzzylite/takagi-sugeno/approximation.fll",
             "--lang",
             "c",
+            "--name",
+            "9 lives",
             "-o",
             "unused",
         ],
         None,
     );
-    assert_eq!(run.code, 1);
+    assert_eq!(run.code, 2);
     assert!(
-        run.stderr
-            .contains("code generation does not support formula consequents"),
+        run.stderr.contains("'9 lives' is not an identifier"),
         "{}",
         run.stderr
     );
     assert!(!std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("unused")
         .exists());
+    // Formula consequents, one reading the outputs before it: bit for bit.
+    let run = fuzzy(
+        &[
+            "codegen",
+            "tests/data/conformance/fuzzylite/takagi-sugeno/approximation.fll",
+            "--lang",
+            "c",
+            "--check",
+            "--points",
+            "2000",
+        ],
+        None,
+    );
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(
+        run.stdout
+            .starts_with("2000 points, 6000 of 6000 values bit for bit; largest difference 0e0"),
+        "{}",
+        run.stdout
+    );
     // Every type reducer is generated: EKM, bit for bit.
     let run = fuzzy(
         &[
