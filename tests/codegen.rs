@@ -224,7 +224,7 @@ fn generated_code_matches_the_engine() {
 }
 
 /// Points per system, reducer and precision in [`every_reducer_matches_the_engine`].
-const REDUCER_POINTS: usize = 3_000;
+const REDUCER_POINTS: usize = 10_000;
 
 /// Every IT2 system of the corpora and controllers under every type reducer the engine has
 /// (`TypeReducer::ALL`, with BMM and LBMM at their own weights too), in both languages and

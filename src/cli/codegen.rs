@@ -650,28 +650,29 @@ pub mod verify {
                 let _ = write!(
                     main,
                     "use std::io::{{Read, Write}};\n\
-                     fn run<const N: usize, const M: usize>(\n\
-                     mut f: impl FnMut(&[{t}; N]) -> [{t}; M],\n\
-                     mut batch: impl FnMut(&[&[{t}]; N], &mut [&mut [{t}]; M]),\n\
+                     // One `run` for every unit (its code is compiled once): each unit's\n\
+                     // `eval` and `eval_batch` behind slices.\n\
+                     fn run(n_in: usize, n_out: usize,\n\
+                     f: &mut dyn FnMut(&[{t}], &mut [{t}]),\n\
+                     batch: &mut dyn FnMut(&[&[{t}]], &mut [&mut [{t}]]),\n\
                      input: &[u8], out: &mut Vec<u8>) {{\n\
-                     let mut columns: Vec<Vec<{t}>> = vec![Vec::new(); N];\n\
-                     let mut ys: Vec<[{t}; M]> = Vec::new();\n\
-                     for row in input.chunks_exact(8 * N) {{\n\
-                     let mut x = [0.0 as {t}; N];\n\
-                     for i in 0..N {{ x[i] = f64::from_le_bytes(row[8 * i..8 * i + 8].try_into().unwrap()) as {t}; columns[i].push(x[i]); }}\n\
-                     let y = f(&x);\n\
-                     for v in y {{ out.extend_from_slice(&(v as f64).to_le_bytes()); }}\n\
-                     ys.push(y);\n\
+                     let mut columns: Vec<Vec<{t}>> = vec![Vec::new(); n_in];\n\
+                     let mut ys: Vec<{t}> = Vec::new();\n\
+                     let (mut x, mut y) = (vec![0.0 as {t}; n_in], vec![0.0 as {t}; n_out]);\n\
+                     for row in input.chunks_exact(8 * n_in) {{\n\
+                     for i in 0..n_in {{ x[i] = f64::from_le_bytes(row[8 * i..8 * i + 8].try_into().unwrap()) as {t}; columns[i].push(x[i]); }}\n\
+                     f(&x, &mut y);\n\
+                     for &v in &y {{ out.extend_from_slice(&(v as f64).to_le_bytes()); }}\n\
+                     ys.extend_from_slice(&y);\n\
                      }}\n\
-                     let n = ys.len();\n\
-                     let mut results: Vec<Vec<{t}>> = vec![vec![0.0 as {t}; n]; M];\n\
+                     let n = ys.len() / n_out;\n\
+                     let mut results: Vec<Vec<{t}>> = vec![vec![0.0 as {t}; n]; n_out];\n\
                      {{\n\
-                     let ins: [&[{t}]; N] = std::array::from_fn(|i| columns[i].as_slice());\n\
-                     let mut it = results.iter_mut();\n\
-                     let mut outs: [&mut [{t}]; M] = std::array::from_fn(|_| it.next().unwrap().as_mut_slice());\n\
+                     let ins: Vec<&[{t}]> = columns.iter().map(|c| c.as_slice()).collect();\n\
+                     let mut outs: Vec<&mut [{t}]> = results.iter_mut().map(|r| r.as_mut_slice()).collect();\n\
                      batch(&ins, &mut outs);\n\
                      }}\n\
-                     for j in 0..n {{ for k in 0..M {{ if results[k][j].to_bits() != ys[j][k].to_bits() {{\n\
+                     for j in 0..n {{ for k in 0..n_out {{ if results[k][j].to_bits() != ys[j * n_out + k].to_bits() {{\n\
                      eprintln!(\"eval_batch differs from eval at point {{j}} output {{k}}\");\n\
                      std::process::exit(4);\n\
                      }} }} }}\n\
@@ -688,12 +689,18 @@ pub mod verify {
                         let _ = writeln!(
                             main,
                             "{i} => {{ let (mut s, mut b) = (unit{i}::State::new(), unit{i}::State::new()); \
-                             run(|x| unit{i}::eval(&mut s, x), |x, y| unit{i}::eval_batch(&mut b, x, y), &input, &mut out) }}"
+                             run(unit{i}::INPUTS, unit{i}::OUTPUTS, \
+                             &mut |x, y| y.copy_from_slice(&unit{i}::eval(&mut s, x.try_into().unwrap())), \
+                             &mut |x, y| unit{i}::eval_batch(&mut b, x.try_into().unwrap(), y.try_into().unwrap()), \
+                             &input, &mut out) }}"
                         );
                     } else {
                         let _ = writeln!(
                             main,
-                            "{i} => run(unit{i}::eval, unit{i}::eval_batch, &input, &mut out),"
+                            "{i} => run(unit{i}::INPUTS, unit{i}::OUTPUTS, \
+                             &mut |x, y| y.copy_from_slice(&unit{i}::eval(x.try_into().unwrap())), \
+                             &mut |x, y| unit{i}::eval_batch(x.try_into().unwrap(), y.try_into().unwrap()), \
+                             &input, &mut out),"
                         );
                     }
                 }
