@@ -143,7 +143,7 @@ impl<'a> Gen<'a> {
                 self.body.close();
             }
         }
-        self.body.if_(&format!("np > {}", 0));
+        self.body.if_("np > 0");
         // Breakpoints inside the range: vertices and clipping points; then both ends.
         self.body.array("pts", n_points, "0");
         self.body.count("npts", "0", true);
@@ -154,12 +154,12 @@ impl<'a> Gen<'a> {
         self.body.for_("v", "s", "e");
         self.push_point(&format!("{vx}[v]"), &lo, &hi);
         self.body.if_("pp[p] == 0 && v + 1 < e");
-        self.body.let_("y0", &format!("{vy}[v]"));
-        self.body.let_("y1", &format!("{vy}[v + 1]"));
-        self.body.if_(&format!("(y0 - w) * (y1 - w) < {zero}"));
+        self.body.let_("g0", &format!("{vy}[v]"));
+        self.body.let_("g1", &format!("{vy}[v + 1]"));
+        self.body.if_(&format!("(g0 - w) * (g1 - w) < {zero}"));
         self.body.let_(
             "xc",
-            &format!("{vx}[v] + ((w - y0) * ({vx}[v + 1] - {vx}[v])) / (y1 - y0)"),
+            &format!("{vx}[v] + ((w - g0) * ({vx}[v + 1] - {vx}[v])) / (g1 - g0)"),
         );
         self.push_point("xc", &lo, &hi);
         self.body.close();
@@ -247,21 +247,21 @@ impl<'a> Gen<'a> {
     /// Insertion sort of `array[..n]` in `f64::total_cmp`'s order (the values are never
     /// NaN; of two zeros, -0 first).
     fn sort_total(&mut self, array: &str, n: &str) {
-        self.body.for_("i", "1", n);
-        self.body.let_("v", &format!("{array}[i]"));
-        self.body.count("j", "i", true);
+        self.body.for_("si", "1", n);
+        self.body.let_("sv", &format!("{array}[si]"));
+        self.body.count("sj", "si", true);
         let (neg_v, neg_u) = (
-            self.syntax.sign_negative("v"),
-            self.syntax.sign_negative(&format!("{array}[j - 1]")),
+            self.syntax.sign_negative("sv"),
+            self.syntax.sign_negative(&format!("{array}[sj - 1]")),
         );
         self.body.while_(&format!(
-            "j > 0 && (v < {array}[j - 1] || (v == {array}[j - 1] && {neg_v} && !{neg_u}))"
+            "sj > 0 && (sv < {array}[sj - 1] || (sv == {array}[sj - 1] && {neg_v} && !{neg_u}))"
         ));
         self.body
-            .set(&format!("{array}[j]"), &format!("{array}[j - 1]"));
-        self.body.set("j", "j - 1");
+            .set(&format!("{array}[sj]"), &format!("{array}[sj - 1]"));
+        self.body.set("sj", "sj - 1");
         self.body.close();
-        self.body.set(&format!("{array}[j]"), "v");
+        self.body.set(&format!("{array}[sj]"), "sv");
         self.body.close();
     }
 
@@ -342,33 +342,34 @@ impl<'a> Gen<'a> {
             self.body.close();
             self.body.close();
             self.sort_total("cr", "nc");
-            self.body.var("x0", "a");
-            self.body.var("f0", &zero);
+            // Names apart from the inputs' `x0`, `x1`, ...
+            self.body.var("xl", "a");
+            self.body.var("fl", &zero);
             self.body.for_("p", "0", "np");
-            let m = max(self.syntax, "f0", "ps[p]");
-            self.body.set("f0", &m);
+            let m = max(self.syntax, "fl", "ps[p]");
+            self.body.set("fl", &m);
             self.body.close();
             self.body.for_("c", "0", "nc + 1");
-            self.body
-                .let_("x", &self.syntax.select("c < nc", "cr[c]", "b"));
-            self.body.var("f1", &zero);
-            self.body.if_("x == b");
+            let xr = self.syntax.select("c < nc", "cr[c]", "b");
+            self.body.let_("xr", &xr);
+            self.body.var("fr", &zero);
+            self.body.if_("xr == b");
             self.body.for_("p", "0", "np");
-            let m = max(self.syntax, "f1", "pe[p]");
-            self.body.set("f1", &m);
+            let m = max(self.syntax, "fr", "pe[p]");
+            self.body.set("fr", &m);
             self.body.close();
             self.body.else_if(self.syntax.boolean(true));
-            self.body.let_("t", "(x - a) / (b - a)");
+            self.body.let_("t", "(xr - a) / (b - a)");
             self.body.for_("p", "0", "np");
-            let m = max(self.syntax, "f1", "ps[p] + (pe[p] - ps[p]) * t");
-            self.body.set("f1", &m);
+            let m = max(self.syntax, "fr", "ps[p] + (pe[p] - ps[p]) * t");
+            self.body.set("fr", &m);
             self.body.close();
             self.body.close();
-            self.body.if_("x > x0");
-            visit(&mut self.body, ["x0", "f0", "x", "f1"]);
+            self.body.if_("xr > xl");
+            visit(&mut self.body, ["xl", "fl", "xr", "fr"]);
             self.body.close();
-            self.body.set("x0", "x");
-            self.body.set("f0", "f1");
+            self.body.set("xl", "xr");
+            self.body.set("fl", "fr");
             self.body.close();
         }
         self.body.close();
