@@ -502,7 +502,9 @@ fn exact_defuzzification_matches_the_engine() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// The generated Rust builds in a `#![no_std]` crate: nothing but `core` and `libm`.
+/// The generated Rust builds in a `#![no_std]` crate: nothing but `core` and `libm`, with
+/// an IT2 controller, every membership function, every formula function and the closed
+/// form.
 #[test]
 fn generated_rust_is_no_std() {
     let source = std::fs::read_to_string(root().join("quad-demo/controllers/it2_fpd.fz"))
@@ -514,29 +516,54 @@ fn generated_rust_is_no_std() {
     )
     .expect("valid")
     .system;
+    let formulas = fuzzy_dsl::load_str(FORMULAS, "formulas.fz", &[]).expect("valid");
+    let mut exact = fuzzy_dsl::formats::load_path(
+        &root().join("tests/data/conformance/fuzzylite/mamdani/SimpleDimmer.fll"),
+        &[],
+    )
+    .expect("valid")
+    .system;
+    let output = exact
+        .output_mut(fuzzy_core::OutputId(0))
+        .expect("an output");
+    output.integration = fuzzy_core::Integration::Exact { fallback: 100 };
     let dir = verify::scratch_dir("nostd").expect("temporary directory");
     let mut lib = String::from("#![no_std]\n");
-    for (i, (system, float)) in [(&system, Float::F32), (&tsk, Float::F64)]
-        .into_iter()
-        .enumerate()
+    for (i, (system, float)) in [
+        (&system, Float::F32),
+        (&tsk, Float::F64),
+        (&formulas, Float::F32),
+        (&exact, Float::F64),
+    ]
+    .into_iter()
+    .enumerate()
     {
         let mut options = Options::new(Lang::Rust, float, "test");
         options.name = Some(format!("m{i}"));
         let g = generate(system, &options).expect("supported");
+        assert!(
+            i != 3 || g.files[0].1.contains("closed-form"),
+            "SimpleDimmer's closed form"
+        );
         std::fs::write(dir.join(&g.files[0].0), &g.files[0].1).expect("write");
         lib.push_str(&format!("#[path = \"m{i}.rs\"]\npub mod m{i};\n"));
     }
     std::fs::write(dir.join("lib.rs"), lib).expect("write");
     // A libm of the same signatures as the crate's.
     let mut shim = String::from("#![no_std]\n");
-    for f in ["exp", "sqrt", "cos", "log"] {
+    for f in [
+        "exp", "sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "log",
+        "log10", "log2", "log1p", "floor", "ceil", "round",
+    ] {
         shim.push_str(&format!(
             "pub fn {f}(x: f64) -> f64 {{ x }}\npub fn {f}f(x: f32) -> f32 {{ x }}\n"
         ));
     }
-    shim.push_str(
-        "pub fn pow(x: f64, _: f64) -> f64 { x }\npub fn powf(x: f32, _: f32) -> f32 { x }\n",
-    );
+    for f in ["pow", "atan2", "hypot", "copysign", "fmod"] {
+        shim.push_str(&format!(
+            "pub fn {f}(x: f64, _: f64) -> f64 {{ x }}\npub fn {f}f(x: f32, _: f32) -> f32 {{ x }}\n"
+        ));
+    }
     std::fs::write(dir.join("libm.rs"), shim).expect("write");
     let rustc = |args: &[&str]| {
         let out = std::process::Command::new("rustc")

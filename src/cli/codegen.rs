@@ -608,18 +608,19 @@ pub mod verify {
                     let _ = writeln!(shim, "#[inline] pub fn {f}f(x: f32) -> f32 {{ x.{g}() }}");
                 }
                 for (f, g) in [
-                    ("pow", "powf"),
-                    ("atan2", "atan2"),
-                    ("hypot", "hypot"),
-                    ("copysign", "copysign"),
+                    ("pow", "x.powf(y)"),
+                    ("atan2", "x.atan2(y)"),
+                    ("hypot", "x.hypot(y)"),
+                    ("copysign", "x.copysign(y)"),
+                    ("fmod", "x % y"),
                 ] {
                     let _ = writeln!(
                         shim,
-                        "#[inline] pub fn {f}(x: f64, y: f64) -> f64 {{ x.{g}(y) }}"
+                        "#[inline] pub fn {f}(x: f64, y: f64) -> f64 {{ {g} }}"
                     );
                     let _ = writeln!(
                         shim,
-                        "#[inline] pub fn {f}f(x: f32, y: f32) -> f32 {{ x.{g}(y) }}"
+                        "#[inline] pub fn {f}f(x: f32, y: f32) -> f32 {{ {g} }}"
                     );
                 }
                 let shim_path = write("libm.rs", &shim)?;

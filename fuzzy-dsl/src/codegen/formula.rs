@@ -71,12 +71,11 @@ impl<'a> Gen<'a> {
         }
     }
 
-    /// C's `fmod`: Rust's `%` on floats is exactly it (and needs no library).
+    /// C's `fmod` (exact, so every library gives the engine's `%`). Rust calls `libm`'s
+    /// too: `%` on floats needs a `fmod` from the target's runtime, which bare-metal
+    /// targets may lack.
     fn fmod(&mut self, a: &str, b: &str) -> String {
-        match self.lang {
-            Lang::C => self.math("fmod", &[a, b]),
-            Lang::Rust => format!("({a} % {b})"),
-        }
+        self.math("fmod", &[a, b])
     }
 
     fn call(&mut self, f: Function, args: &[String]) -> String {

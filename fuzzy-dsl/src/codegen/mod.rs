@@ -605,7 +605,7 @@ rules { if a is all then o is f, p is f }";
         let r = generate(&s, &Options::new(Lang::Rust, Float::F32, "f.fz")).expect("ok");
         let text = &r.files[0].1;
         assert!(text.contains("libm::copysignf(libm::log1pf("));
-        assert!(text.contains("(x0 % 2e0_f32)"), "Rust's % is C's fmod");
+        assert!(text.contains("libm::fmodf(x0, 2e0_f32)"));
         assert!(text.contains("state.previous[1]"));
     }
 
