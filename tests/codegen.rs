@@ -6,13 +6,16 @@
 //! `Plan::eval` through `fuzzy codegen --check`'s own machinery.
 //!
 //! Beside them: every IT2 system under every type reducer, the activation methods and the
-//! `previous` no-fire policy on the FPD controllers, and the generated Rust in a `no_std`
-//! crate. Every harness also runs `eval_batch` over columns and requires `eval`'s bits.
+//! `previous` no-fire policy on the FPD controllers, a system whose formulas call every
+//! function and operator, the type-1 Mamdani systems with closed-form (exact)
+//! defuzzification, and the generated Rust in a `no_std` crate. Every harness also runs
+//! `eval_batch` over columns and requires `eval`'s bits.
 //!
 //! f64 must be within `F64_BOUND` (1e-12 relative) everywhere; it is bit for bit here,
 //! since C's libm and the engine's are the same. f32 must be within `F32_BOUND` of
 //! max(range, |y|) but for at most `F32_DECISIONS` of the values. The systems the generator
-//! refuses are listed with the feature it names, so the test fails when the list changes.
+//! refuses are listed with the feature it names (none today), so the test fails when the
+//! list changes.
 //!
 //! Needs `cc` and `rustc` on the path (both are there wherever this workspace builds).
 
@@ -25,16 +28,7 @@ use fuzzy_toolkit::cli::codegen::verify::{self, Unit};
 const POINTS: usize = 10_000;
 
 /// Systems the generator refuses today, with the feature its error names.
-const KNOWN_GAPS: &[(&str, &str)] = &[
-    (
-        "fuzzylite/takagi-sugeno/approximation.fis",
-        "formula consequents",
-    ),
-    (
-        "fuzzylite/takagi-sugeno/approximation.fll",
-        "formula consequents",
-    ),
-];
+const KNOWN_GAPS: &[(&str, &str)] = &[];
 
 /// Systems whose f32 code exceeds the share of rounding decisions, and why.
 const KNOWN_F32_GAPS: &[(&str, &str)] = &[
@@ -230,7 +224,7 @@ fn generated_code_matches_the_engine() {
 }
 
 /// Points per system, reducer and precision in [`every_reducer_matches_the_engine`].
-const REDUCER_POINTS: usize = 3_000;
+const REDUCER_POINTS: usize = 10_000;
 
 /// Every IT2 system of the corpora and controllers under every type reducer the engine has
 /// (`TypeReducer::ALL`, with BMM and LBMM at their own weights too), in both languages and
@@ -342,7 +336,175 @@ fn activations_and_previous_match_the_engine() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// The generated Rust builds in a `#![no_std]` crate: nothing but `core` and `libm`.
+/// A system whose formulas call every function and operator of `Formula`, read the firing
+/// degree, earlier outputs (this evaluation's values) and their own and later outputs (the
+/// previous evaluation's, through the state), in both languages and precisions on
+/// `POINTS` points in one stream: f64 bit for bit, f32 within its bound.
+const FORMULAS: &str = "
+system \"formulas\" { type = type1 }
+input a in [-3, 3] { all = trap(-10, -3, 3, 10) }
+input b in [-3, 3] { all = trap(-10, -3, 3, 10) }
+output trig in [-1, 1] { f = formula(sin(a) + cos(b) * tan(a) - atan(b) + asin(a / 3) + acos(b / 3)) }
+output hyperbolic in [-1, 1] { f = formula(sinh(a) - cosh(b) + tanh(a * b) + asinh(a) + acosh(b + 1.5) + atanh(a / 2.5)) }
+output logs in [-1, 1] { f = formula(exp(a) + log(b + 2) + log10(abs(a)) + log2(b * b) + log1p(a + 1)) }
+output rounding in [-1, 1] { f = formula(floor(a * 2) + ceil(b * 3) + round(a * b) + fabs(b) + sqrt(b + 2)) }
+output powers in [-1, 1] { f = formula(pow(abs(a), b) + a ^ 2 ^ 0.5 + atan2(a, b) + fmod(a * 5, b) + (a * 7) % 2 - ~b) }
+output extremes in [-1, 1] { f = formula(min(a, b) + 2 * max(a, b) + min(log(a), b) + max(a, log(b)) + min(log(a), log(b))) }
+output compare in [0, 64] { f = formula(gt(a, b) + 2 * ge(a, b) + 4 * eq(a, round(a)) + 8 * neq(a, b) + 16 * le(a, 1) + 32 * lt(b, a * 1.0000001)) }
+output logic in [0, 8] { f = formula((gt(a, 0) and lt(b, 0)) + 2 * (gt(a, 1) or eq(b, b)) + 4 * !(gt(a, 0)) + !0.5) }
+output degree in [-3, 3] { f = formula(x * a + x) }
+output earlier in [-10, 10] { f = formula(trig - logic * degree) }
+output counter in [0, 4] {
+  default = 0
+  f = formula(0.5 * counter + 1 + 0.1 * min(abs(last), 1))
+}
+output last in [-10, 10] {
+  default = previous
+  f = formula(counter - a * b)
+}
+rules {
+  if a is all and b is all then trig is f, hyperbolic is f, logs is f, rounding is f, powers is f,
+    extremes is f, compare is f, logic is f, degree is f, earlier is f, counter is f, last is f
+}
+";
+
+#[test]
+fn formulas_match_the_engine() {
+    let system = fuzzy_dsl::load_str(FORMULAS, "formulas.fz", &[])
+        .unwrap_or_else(|e| panic!("formulas.fz: {e}"));
+    let variants = [Loaded {
+        name: "formulas.fz".to_string(),
+        system,
+    }];
+    let mut failures = Vec::new();
+    for (lang, float) in [
+        (Lang::C, Float::F64),
+        (Lang::C, Float::F32),
+        (Lang::Rust, Float::F64),
+        (Lang::Rust, Float::F32),
+    ] {
+        let reports = run(lang, float, &variants, POINTS);
+        for (s, report) in variants.iter().zip(&reports) {
+            let f64_exact = float == Float::F32 || report.n_identical == report.n_values;
+            if !report.within_bound(float) || !f64_exact {
+                failures.push(format!(
+                    "{lang:?} {float:?} {}: {}",
+                    s.name,
+                    report.summary(float)
+                ));
+            }
+            println!("{lang:?} {float:?} {}: {}", s.name, report.summary(float));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The second variant of each system in [`exact_defuzzification_matches_the_engine`].
+const SWAPPED: &str =
+    ", centroid and bisector swapped, the first block again with the other implication";
+
+/// Closed-form defuzzification: every type-1 system of the corpora and controllers with a
+/// Mamdani output, with exact integration set on its Mamdani outputs (no corpus system asks
+/// for it), and each of those again with the other of centroid and bisector and a copy of
+/// its first rule block under the other of min and product implication. Outputs the
+/// closed form covers are generated as it, the others keep their sampled grid, as in the
+/// engine. Both languages and precisions, `POINTS` points each: f64 bit for bit, f32
+/// within its bound.
+#[test]
+fn exact_defuzzification_matches_the_engine() {
+    use fuzzy_core::system::{OutputMethod, SystemType};
+    use fuzzy_core::{Defuzzifier, Integration, OutputId, TNorm};
+    let (systems, _) = load_all();
+    let mut variants = Vec::new();
+    for s in systems
+        .iter()
+        .filter(|s| s.system.kind() == SystemType::Type1)
+    {
+        let mamdani: Vec<usize> = (0..s.system.outputs().len())
+            .filter(|&k| s.system.outputs()[k].method().ok() == Some(OutputMethod::Mamdani))
+            .collect();
+        if mamdani.is_empty() {
+            continue;
+        }
+        for swap in [false, true] {
+            let mut system = s.system.clone();
+            for &k in &mamdani {
+                let output = system.output_mut(OutputId(k)).expect("an output");
+                output.integration = Integration::Exact {
+                    fallback: output.integration.resolution(),
+                };
+                if swap {
+                    output.defuzzifier = match output.defuzzifier {
+                        Defuzzifier::Centroid => Defuzzifier::Bisector,
+                        Defuzzifier::Bisector => Defuzzifier::Centroid,
+                        other => other,
+                    };
+                }
+            }
+            if swap {
+                // Links of min and product implication in one output: no grouping by term.
+                let mut block = system.blocks()[0].clone();
+                block.implication = match block.implication {
+                    TNorm::Product => TNorm::Minimum,
+                    _ => TNorm::Product,
+                };
+                system.add_block(block).expect("a copy of a valid block");
+            }
+            variants.push(Loaded {
+                name: format!(
+                    "{} with exact integration{}",
+                    s.name,
+                    if swap { SWAPPED } else { "" }
+                ),
+                system,
+            });
+        }
+    }
+    // How many outputs take the closed form, by the header line the generator writes.
+    let mut closed = 0;
+    for v in &variants {
+        let g = generate(&v.system, &Options::new(Lang::C, Float::F64, &v.name)).expect("ok");
+        closed += g.files[1].1.matches("closed-form").count();
+    }
+    assert!(
+        closed >= 40,
+        "{closed} outputs in closed form in {} variants",
+        variants.len()
+    );
+    let mut failures = Vec::new();
+    for (lang, float) in [
+        (Lang::C, Float::F64),
+        (Lang::C, Float::F32),
+        (Lang::Rust, Float::F64),
+        (Lang::Rust, Float::F32),
+    ] {
+        let reports = run(lang, float, &variants, POINTS);
+        let (mut largest, mut identical, mut values) = (0.0f64, 0, 0);
+        for (s, report) in variants.iter().zip(&reports) {
+            let f64_exact = float == Float::F32 || report.n_identical == report.n_values;
+            if !report.within_bound(float) || !f64_exact {
+                failures.push(format!(
+                    "{lang:?} {float:?} {}: {}",
+                    s.name,
+                    report.summary(float)
+                ));
+            }
+            largest = largest.max(report.max_diff);
+            identical += report.n_identical;
+            values += report.n_values;
+        }
+        println!(
+            "{lang:?} {float:?}: {} variants ({closed} outputs in closed form) x {POINTS} \
+             points, {identical} of {values} values bit for bit, largest difference {largest:e}",
+            variants.len()
+        );
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The generated Rust builds in a `#![no_std]` crate: nothing but `core` and `libm`, with
+/// an IT2 controller, every membership function, every formula function and the closed
+/// form.
 #[test]
 fn generated_rust_is_no_std() {
     let source = std::fs::read_to_string(root().join("quad-demo/controllers/it2_fpd.fz"))
@@ -354,29 +516,54 @@ fn generated_rust_is_no_std() {
     )
     .expect("valid")
     .system;
+    let formulas = fuzzy_dsl::load_str(FORMULAS, "formulas.fz", &[]).expect("valid");
+    let mut exact = fuzzy_dsl::formats::load_path(
+        &root().join("tests/data/conformance/fuzzylite/mamdani/SimpleDimmer.fll"),
+        &[],
+    )
+    .expect("valid")
+    .system;
+    let output = exact
+        .output_mut(fuzzy_core::OutputId(0))
+        .expect("an output");
+    output.integration = fuzzy_core::Integration::Exact { fallback: 100 };
     let dir = verify::scratch_dir("nostd").expect("temporary directory");
     let mut lib = String::from("#![no_std]\n");
-    for (i, (system, float)) in [(&system, Float::F32), (&tsk, Float::F64)]
-        .into_iter()
-        .enumerate()
+    for (i, (system, float)) in [
+        (&system, Float::F32),
+        (&tsk, Float::F64),
+        (&formulas, Float::F32),
+        (&exact, Float::F64),
+    ]
+    .into_iter()
+    .enumerate()
     {
         let mut options = Options::new(Lang::Rust, float, "test");
         options.name = Some(format!("m{i}"));
         let g = generate(system, &options).expect("supported");
+        assert!(
+            i != 3 || g.files[0].1.contains("closed-form"),
+            "SimpleDimmer's closed form"
+        );
         std::fs::write(dir.join(&g.files[0].0), &g.files[0].1).expect("write");
         lib.push_str(&format!("#[path = \"m{i}.rs\"]\npub mod m{i};\n"));
     }
     std::fs::write(dir.join("lib.rs"), lib).expect("write");
     // A libm of the same signatures as the crate's.
     let mut shim = String::from("#![no_std]\n");
-    for f in ["exp", "sqrt", "cos", "log"] {
+    for f in [
+        "exp", "sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "log",
+        "log10", "log2", "log1p", "floor", "ceil", "round",
+    ] {
         shim.push_str(&format!(
             "pub fn {f}(x: f64) -> f64 {{ x }}\npub fn {f}f(x: f32) -> f32 {{ x }}\n"
         ));
     }
-    shim.push_str(
-        "pub fn pow(x: f64, _: f64) -> f64 { x }\npub fn powf(x: f32, _: f32) -> f32 { x }\n",
-    );
+    for f in ["pow", "atan2", "hypot", "copysign", "fmod"] {
+        shim.push_str(&format!(
+            "pub fn {f}(x: f64, _: f64) -> f64 {{ x }}\npub fn {f}f(x: f32, _: f32) -> f32 {{ x }}\n"
+        ));
+    }
     std::fs::write(dir.join("libm.rs"), shim).expect("write");
     let rustc = |args: &[&str]| {
         let out = std::process::Command::new("rustc")

@@ -22,7 +22,9 @@
 
 mod c;
 mod cos;
+mod exact;
 mod fire;
+mod formula;
 mod grade;
 mod infer;
 mod norm;
@@ -122,7 +124,8 @@ pub struct Generated {
     /// `libm` crate).
     pub uses_math: bool,
     /// True when the code keeps state between calls (an output with the no-fire policy
-    /// `previous`): C's `NAME_eval` then takes a `NAME_state *`, Rust's `eval` a
+    /// `previous`, or a formula reading its own output or a later one, which is the
+    /// previous evaluation's value): C's `NAME_eval` then takes a `NAME_state *`, Rust's `eval` a
     /// `&mut State`.
     pub stateful: bool,
 }
@@ -252,7 +255,8 @@ pub fn generate(system: &System, options: &Options) -> Result<Generated, Codegen
         stateful: system
             .outputs()
             .iter()
-            .any(|o| o.no_fire == NoFire::Previous),
+            .any(|o| o.no_fire == NoFire::Previous)
+            || formula::reads_later_outputs(&system),
     };
     gen.body_of_eval()?;
     let header_lines = gen.header(options, &name);
@@ -307,7 +311,7 @@ struct Gen<'a> {
     tables: String,
     uses_math: bool,
     n_tables: usize,
-    /// True when an output's no-fire policy reads the previous outputs.
+    /// True when an output's no-fire policy or a formula reads the previous outputs.
     stateful: bool,
 }
 
@@ -418,7 +422,7 @@ impl<'a> Gen<'a> {
                 NanInput::Error => " (the engine's try_eval reports an error)",
             }
         ));
-        for output in s.outputs() {
+        for (k, output) in s.outputs().iter().enumerate() {
             let method = output.method().ok();
             let how = match method {
                 Some(OutputMethod::Sugeno) if self.two() => {
@@ -429,6 +433,16 @@ impl<'a> Gen<'a> {
                 }
                 Some(OutputMethod::Tsukamoto) => {
                     format!("Tsukamoto, {}", output.defuzzifier.name())
+                }
+                Some(OutputMethod::Mamdani)
+                    if !self.two() && self.exact_plan(k, &self.links(k)).is_some() =>
+                {
+                    format!(
+                        "Mamdani, closed-form {} of the piecewise-linear aggregated set, \
+                         aggregation {:?}",
+                        output.defuzzifier.name(),
+                        output.aggregation.unwrap_or(SNorm::Maximum)
+                    )
                 }
                 Some(OutputMethod::Mamdani) => {
                     let sampling = match output.integration.points() {
@@ -565,6 +579,67 @@ rules { if x is lo then y is a  if x is hi then y is b }";
             generate(&system(), &options),
             Err(CodegenError::BadName(_))
         ));
+    }
+
+    #[test]
+    fn formulas_are_expressions() {
+        let source = "input a in [-3, 3] { all = trap(-10, -3, 3, 10) }
+output o in [-1, 1] { f = formula(asinh(a) + gt(a, 1) + min(a, 2) + a % 2) }
+output p in [-1, 1] { f = formula(o * x + p) }
+rules { if a is all then o is f, p is f }";
+        let s = crate::load_str(source, "f.fz", &[]).expect("valid");
+        let c = generate(&s, &Options::new(Lang::C, Float::F64, "f.fz")).expect("ok");
+        let text = &c.files[1].1;
+        // Only the helpers the formulas call, `fz_eq` before the comparison calling it.
+        assert!(text.contains("static double fz_asinh(double x) {"));
+        let (eq, gt) = (
+            text.find("fz_eq(double a").unwrap(),
+            text.find("fz_gt(").unwrap(),
+        );
+        assert!(eq < gt);
+        assert!(!text.contains("fz_lt") && !text.contains("fz_not"));
+        assert!(text.contains("fmod(x0, 2e0)"));
+        // An earlier output is this evaluation's, the output itself the previous one's.
+        assert!(text.contains("(y0 * w_0) + state->previous[1]"), "{text}");
+        assert!(c.stateful && c.uses_math);
+        let r = generate(&s, &Options::new(Lang::Rust, Float::F32, "f.fz")).expect("ok");
+        let text = &r.files[0].1;
+        assert!(text.contains("libm::copysignf(libm::log1pf("));
+        assert!(text.contains("libm::fmodf(x0, 2e0_f32)"));
+        assert!(text.contains("state.previous[1]"));
+    }
+
+    #[test]
+    fn exact_integration_is_the_closed_form_where_the_engine_takes_it() {
+        let source = "input a in [0, 1] { lo = tri(-1, 0, 1) hi = trap(0, 1, 2, 3) }
+output y in [0, 1] {
+  defuzzify = bisector(exact)
+  aggregation = max
+  s = tri(0, 0.2, 0.6)
+  t = rect(0.4, 0.9)
+}
+output z in [0, 1] {
+  defuzzify = centroid(exact, resolution = 101)
+  aggregation = max
+  g = gauss(0.5, 0.1)
+}
+rules { if a is lo then y is s, z is g  if a is hi then y is t }";
+        let s = crate::load_str(source, "e.fz", &[]).expect("valid");
+        for lang in [Lang::C, Lang::Rust] {
+            let g = generate(&s, &Options::new(lang, Float::F64, "e.fz")).expect("ok");
+            let text = g.files.last().expect("a file").1.as_str();
+            assert!(text.contains(
+                "Output 'y' in [0, 1]: Mamdani, closed-form bisector of the piecewise-linear \
+                 aggregated set"
+            ));
+            assert!(
+                text.contains("partial_area("),
+                "the bisector's partial area"
+            );
+            // A Gaussian has no vertices: the sampled grid, as in the engine.
+            assert!(text.contains("Output 'z' in [0, 1]: Mamdani, 101 samples"));
+            assert!(g.uses_math);
+        }
     }
 
     #[test]
