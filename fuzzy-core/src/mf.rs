@@ -870,7 +870,7 @@ pub(crate) fn sigmoid(x: f64, inflection: f64, slope: f64) -> f64 {
 /// MATLAB's smf: 0 up to `start`, 2 t^2 to the midpoint, 1 - 2 (1 - t)^2 to `end`, then 1,
 /// with t = (x - start) / (end - start). `start == end` is MATLAB's crisp step, 1 at x = start.
 #[inline]
-fn s_curve(x: f64, start: f64, end: f64) -> f64 {
+pub(crate) fn s_curve(x: f64, start: f64, end: f64) -> f64 {
     if x >= end {
         1.0
     } else if x <= start {
@@ -887,7 +887,7 @@ fn s_curve(x: f64, start: f64, end: f64) -> f64 {
 /// MATLAB's zmf, the mirror of [`s_curve`]: 1 up to `start`, 0 from `end`.
 /// `start == end` is a crisp step down, 1 at x = start.
 #[inline]
-fn z_curve(x: f64, start: f64, end: f64) -> f64 {
+pub(crate) fn z_curve(x: f64, start: f64, end: f64) -> f64 {
     if x <= start {
         1.0
     } else if x >= end {

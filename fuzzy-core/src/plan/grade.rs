@@ -64,7 +64,8 @@ pub(crate) struct SlotKernel {
     /// The input whose value the slot grades.
     pub(crate) input: u32,
     /// The feet `a`, `d` and the left end of the plateau `b` of the upper function; the
-    /// centre of a Gaussian or bell, the inflection of a sigmoid.
+    /// centre of a Gaussian or bell, the inflection of a sigmoid; the ends of an S or Z
+    /// spline, or of a pi spline's rise, in `a` and `b`.
     a: f64,
     b: f64,
     d: f64,
@@ -76,7 +77,7 @@ pub(crate) struct SlotKernel {
     offset: [f64; 2],
     /// Widths of the rising and falling sides, or their exact reciprocals for
     /// [`Kernel::Multiply`] (see [`Slopes`]); a Gaussian's sigma, a bell's width and power
-    /// (twice its slope), a sigmoid's slope.
+    /// (twice its slope), a sigmoid's slope, the ends of a pi spline's fall.
     widths: [f64; 2],
     height: f64,
 }
@@ -94,6 +95,12 @@ enum Kernel {
     Bell,
     /// `mf::sigmoid`.
     Sigmoid,
+    /// `mf::s_curve` from `a` to `b`.
+    SShape,
+    /// `mf::z_curve` from `a` to `b`.
+    ZShape,
+    /// `mf::s_curve` from `a` to `b` times `mf::z_curve` from `widths[0]` to `widths[1]`.
+    PiShape,
     /// [`IntervalMf::eval`] (of the upper function alone in type-1 plans).
     General,
 }
@@ -121,6 +128,12 @@ impl SlotKernel {
             Kernel::Gaussian => crate::mf::gaussian(x, self.a, self.widths[0]),
             Kernel::Bell => crate::mf::bell(x, self.a, self.widths[0], self.widths[1]),
             Kernel::Sigmoid => crate::mf::sigmoid(x, self.a, self.widths[0]),
+            Kernel::SShape => crate::mf::s_curve(x, self.a, self.b),
+            Kernel::ZShape => crate::mf::z_curve(x, self.a, self.b),
+            Kernel::PiShape => {
+                crate::mf::s_curve(x, self.a, self.b)
+                    * crate::mf::z_curve(x, self.widths[0], self.widths[1])
+            }
             Kernel::General => return None,
         })
     }
@@ -186,22 +199,26 @@ fn slot_kernel(grade: SlotGrade) -> SlotKernel {
     }
 }
 
-/// The [`SlotKernel`] of a type-1 term whose upper function is a Gaussian, a bell or a
-/// sigmoid; `None` for other shapes.
+/// The [`SlotKernel`] of a type-1 term whose upper function is a Gaussian, a bell, a
+/// sigmoid or an S, Z or pi spline; `None` for other shapes.
 fn smooth_kernel(mf: &IntervalMf) -> Option<SlotKernel> {
-    let (kernel, a, widths) = match *mf.upper().shape() {
-        Shape::Gaussian { mean, sigma } => (Kernel::Gaussian, mean, [sigma, 0.0]),
+    let (kernel, a, b, widths) = match *mf.upper().shape() {
+        Shape::Gaussian { mean, sigma } => (Kernel::Gaussian, mean, 0.0, [sigma, 0.0]),
         Shape::Bell {
             center,
             width,
             slope,
-        } => (Kernel::Bell, center, [width, 2.0 * slope]),
-        Shape::Sigmoid { inflection, slope } => (Kernel::Sigmoid, inflection, [slope, 0.0]),
+        } => (Kernel::Bell, center, 0.0, [width, 2.0 * slope]),
+        Shape::Sigmoid { inflection, slope } => (Kernel::Sigmoid, inflection, 0.0, [slope, 0.0]),
+        Shape::SShape { start, end } => (Kernel::SShape, start, end, [0.0; 2]),
+        Shape::ZShape { start, end } => (Kernel::ZShape, start, end, [0.0; 2]),
+        Shape::PiShape { a, b, c, d } => (Kernel::PiShape, a, b, [c, d]),
         _ => return None,
     };
     Some(SlotKernel {
         kernel,
         a,
+        b,
         widths,
         height: mf.upper().height(),
         ..slot_kernel(SlotGrade::General)
@@ -484,7 +501,8 @@ mod tests {
         );
     }
 
-    /// Gaussians, bells and sigmoids give `Mf::eval`'s bits, their parameters read right.
+    /// Gaussians, bells, sigmoids and splines give `Mf::eval`'s bits, their parameters
+    /// read right.
     #[test]
     fn smooth_kernels_are_mf_eval_bit_for_bit() {
         let shapes = [
@@ -513,6 +531,30 @@ mod tests {
             Shape::Sigmoid {
                 inflection: 0.0,
                 slope: 20.0,
+            },
+            Shape::SShape {
+                start: -1.0,
+                end: 2.0,
+            },
+            Shape::SShape {
+                start: 1.0,
+                end: 1.0,
+            },
+            Shape::ZShape {
+                start: 0.5,
+                end: 3.7,
+            },
+            Shape::PiShape {
+                a: -2.0,
+                b: 0.0,
+                c: 0.0,
+                d: 4.0,
+            },
+            Shape::PiShape {
+                a: 0.5,
+                b: 1.0,
+                c: 2.5,
+                d: 3.0,
             },
         ];
         let mut xs = vec![
