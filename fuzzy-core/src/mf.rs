@@ -775,30 +775,7 @@ fn eval_shape(shape: &Shape, x: f64) -> f64 {
         Shape::SShape { start, end } => s_curve(x, start, end),
         Shape::ZShape { start, end } => z_curve(x, start, end),
         Shape::PiShape { a, b, c, d } => s_curve(x, a, b) * z_curve(x, c, d),
-        Shape::Ramp { start, end } => {
-            if start < end {
-                if x <= start {
-                    0.0
-                } else if x >= end {
-                    1.0
-                } else {
-                    (x - start) / (end - start)
-                }
-            } else if start > end {
-                if x >= start {
-                    0.0
-                } else if x <= end {
-                    1.0
-                } else {
-                    (start - x) / (start - end)
-                }
-            } else if x >= start {
-                // start == end: MATLAB's linsmf with a == b, a crisp step up.
-                1.0
-            } else {
-                0.0
-            }
-        }
+        Shape::Ramp { start, end } => ramp(x, start, end),
         Shape::Rectangle { start, end } => {
             if start <= x && x <= end {
                 1.0
@@ -859,6 +836,33 @@ pub(crate) fn gaussian(x: f64, mean: f64, sigma: f64) -> f64 {
 pub(crate) fn bell(x: f64, center: f64, width: f64, power: f64) -> f64 {
     let t = ((x - center) / width).abs();
     1.0 / (1.0 + math::powf(t, power))
+}
+
+/// 0 to 1 linearly from `start` to `end` (falling where `end < start`).
+#[inline]
+pub(crate) fn ramp(x: f64, start: f64, end: f64) -> f64 {
+    if start < end {
+        if x <= start {
+            0.0
+        } else if x >= end {
+            1.0
+        } else {
+            (x - start) / (end - start)
+        }
+    } else if start > end {
+        if x >= start {
+            0.0
+        } else if x <= end {
+            1.0
+        } else {
+            (start - x) / (start - end)
+        }
+    } else if x >= start {
+        // start == end: MATLAB's linsmf with a == b, a crisp step up.
+        1.0
+    } else {
+        0.0
+    }
 }
 
 /// 1 / (1 + exp(-slope (x - inflection))). Overflow of the exponential gives 0, as it should.

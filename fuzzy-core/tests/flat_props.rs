@@ -1,4 +1,5 @@
-//! The flat route of type-1 weighted-average systems equals the dense route bit for bit:
+//! The flat route of type-1 systems equals the dense route and the general inference
+//! (recording) bit for bit:
 //! outputs, errors, reductions and the `previous` policy's state, on random systems of the
 //! class it serves (hedged and negated terms included) and their near misses (`not` over a
 //! fold, mixed norms), with
@@ -273,7 +274,11 @@ proptest! {
         let mut dense = flat.clone();
         dense.set_sparse(false);
         let (mut s_flat, mut s_dense) = (Scratch::new(&flat), Scratch::new(&dense));
+        // Recording takes the general inference, not the output kernels the others share.
+        let mut s_general = Scratch::new(&dense);
+        s_general.set_recording(true);
         let (mut a, mut b) = (vec![0.0; flat.n_outputs()], vec![0.0; flat.n_outputs()]);
+        let mut c = vec![0.0; flat.n_outputs()];
         let mut rng = Rng(seed ^ 0xa5a5);
         for k in 0..n {
             let point = random_point(&mut rng, flat.n_inputs());
@@ -281,15 +286,19 @@ proptest! {
             if k % 2 == 0 {
                 flat.eval(&point, &mut s_flat, &mut a);
                 dense.eval(&point, &mut s_dense, &mut b);
+                dense.eval(&point, &mut s_general, &mut c);
             } else {
-                let (ra, rb) = (
+                let (ra, rb, rc) = (
                     flat.try_eval(&point, &mut s_flat, &mut a),
                     dense.try_eval(&point, &mut s_dense, &mut b),
+                    dense.try_eval(&point, &mut s_general, &mut c),
                 );
-                prop_assert_eq!(ra, rb, "at {:?}", point);
+                prop_assert_eq!(&ra, &rb, "at {:?}", point);
+                prop_assert_eq!(&ra, &rc, "at {:?}", point);
             }
             for o in 0..a.len() {
                 prop_assert!(same(a[o], b[o]), "output {} at {:?}: {} vs dense {}", o, point, a[o], b[o]);
+                prop_assert!(same(a[o], c[o]), "output {} at {:?}: {} vs general {}", o, point, a[o], c[o]);
                 let (r, q) = (s_flat.reduced(o), s_dense.reduced(o));
                 prop_assert!(same(r.y, q.y), "reduced {} at {:?}: {:?} vs {:?}", o, point, r, q);
             }

@@ -64,8 +64,8 @@ pub(crate) struct SlotKernel {
     /// The input whose value the slot grades.
     pub(crate) input: u32,
     /// The feet `a`, `d` and the left end of the plateau `b` of the upper function; the
-    /// centre of a Gaussian or bell, the inflection of a sigmoid; the ends of an S or Z
-    /// spline, or of a pi spline's rise, in `a` and `b`.
+    /// centre of a Gaussian or bell, the inflection of a sigmoid; the ends of a ramp, of
+    /// an S or Z spline, or of a pi spline's rise, in `a` and `b`.
     a: f64,
     b: f64,
     d: f64,
@@ -95,6 +95,8 @@ enum Kernel {
     Bell,
     /// `mf::sigmoid`.
     Sigmoid,
+    /// `mf::ramp` from `a` to `b`.
+    Ramp,
     /// `mf::s_curve` from `a` to `b`.
     SShape,
     /// `mf::z_curve` from `a` to `b`.
@@ -128,6 +130,7 @@ impl SlotKernel {
             Kernel::Gaussian => crate::mf::gaussian(x, self.a, self.widths[0]),
             Kernel::Bell => crate::mf::bell(x, self.a, self.widths[0], self.widths[1]),
             Kernel::Sigmoid => crate::mf::sigmoid(x, self.a, self.widths[0]),
+            Kernel::Ramp => crate::mf::ramp(x, self.a, self.b),
             Kernel::SShape => crate::mf::s_curve(x, self.a, self.b),
             Kernel::ZShape => crate::mf::z_curve(x, self.a, self.b),
             Kernel::PiShape => {
@@ -200,7 +203,7 @@ fn slot_kernel(grade: SlotGrade) -> SlotKernel {
 }
 
 /// The [`SlotKernel`] of a type-1 term whose upper function is a Gaussian, a bell, a
-/// sigmoid or an S, Z or pi spline; `None` for other shapes.
+/// sigmoid, a ramp or an S, Z or pi spline; `None` for other shapes.
 fn smooth_kernel(mf: &IntervalMf) -> Option<SlotKernel> {
     let (kernel, a, b, widths) = match *mf.upper().shape() {
         Shape::Gaussian { mean, sigma } => (Kernel::Gaussian, mean, 0.0, [sigma, 0.0]),
@@ -210,6 +213,7 @@ fn smooth_kernel(mf: &IntervalMf) -> Option<SlotKernel> {
             slope,
         } => (Kernel::Bell, center, 0.0, [width, 2.0 * slope]),
         Shape::Sigmoid { inflection, slope } => (Kernel::Sigmoid, inflection, 0.0, [slope, 0.0]),
+        Shape::Ramp { start, end } => (Kernel::Ramp, start, end, [0.0; 2]),
         Shape::SShape { start, end } => (Kernel::SShape, start, end, [0.0; 2]),
         Shape::ZShape { start, end } => (Kernel::ZShape, start, end, [0.0; 2]),
         Shape::PiShape { a, b, c, d } => (Kernel::PiShape, a, b, [c, d]),
@@ -535,6 +539,18 @@ mod tests {
             Shape::SShape {
                 start: -1.0,
                 end: 2.0,
+            },
+            Shape::Ramp {
+                start: 0.0,
+                end: 1.0,
+            },
+            Shape::Ramp {
+                start: 3.0,
+                end: -1.5,
+            },
+            Shape::Ramp {
+                start: 0.5,
+                end: 0.5,
             },
             Shape::SShape {
                 start: 1.0,

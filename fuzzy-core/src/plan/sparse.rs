@@ -179,7 +179,7 @@ impl Plan {
             OutputKind::Sugeno {
                 weighted: Some(kernel),
                 ..
-            } if !scratch.recording => {
+            } if !scratch.recording && !kernel.is_grouped() => {
                 let by_rule = &tables.by_rule[output_idx];
                 let mut sum_w = 0.0;
                 let mut sum_wz = 0.0;

@@ -24,10 +24,23 @@ pub(crate) struct WeightedSugeno {
     /// True when every consequent is a finite constant: the kernel then skips the
     /// coefficients, and selects the strength rather than the product (`0 * z` is a zero).
     finite_constants: bool,
+    /// Grouped outputs (fuzzylite's aggregation of Takagi-Sugeno terms): `links` then holds
+    /// one entry per term, in term order, each weighed by its group's strength.
+    grouping: Option<Grouping>,
     /// `n` when every consequent is linear with `n` coefficients (1 to
     /// [`MAX_UNROLLED`]): the coefficients are then rows of `n`, evaluated unrolled; 0
     /// otherwise.
     stride: usize,
+}
+
+/// The strength of each term of a grouped output: the S-norm `norm`, from its identity,
+/// over the strengths of the term's links in link order (`infer.rs`'s `weighted`).
+#[derive(Clone, Debug)]
+struct Grouping {
+    norm: SNorm,
+    /// Indexed by term: the range of `rules` holding its links' rules.
+    ranges: Vec<(u32, u32)>,
+    rules: Vec<u32>,
 }
 
 /// The most coefficients per consequent that [`WeightedSugeno::y`] evaluates unrolled.
@@ -45,7 +58,7 @@ struct SugenoLink {
 
 impl WeightedSugeno {
     /// The kernel of a type-1 Sugeno output whose links are unhedged and conclude
-    /// constants or linear functions, without grouping; `None` for other outputs.
+    /// constants or linear functions, grouped or not; `None` for other outputs.
     pub(super) fn new(
         kind: SystemType,
         grouping: Option<SNorm>,
@@ -54,18 +67,22 @@ impl WeightedSugeno {
         links: &[Link],
         consequents: &[Consequent],
     ) -> Option<WeightedSugeno> {
-        if kind != SystemType::Type1 || grouping.is_some() {
+        if kind != SystemType::Type1 || links.iter().any(Link::is_hedged) {
             return None;
         }
+        // Grouped outputs weigh each term once, ungrouped ones each link.
+        let weighed: Vec<(u32, u32)> = match grouping {
+            Some(_) => (0..consequents.len() as u32)
+                .map(|term| (0, term))
+                .collect(),
+            None => links.iter().map(|link| (link.rule, link.term)).collect(),
+        };
         let mut coefficients = Vec::new();
         let mut finite_constants = true;
-        let mut kernel_links = Vec::with_capacity(links.len());
-        for link in links {
-            if link.is_hedged() {
-                return None;
-            }
+        let mut kernel_links = Vec::with_capacity(weighed.len());
+        for (rule, term) in weighed {
             let start = coefficients.len() as u32;
-            let constant = match &consequents[link.term as usize] {
+            let constant = match &consequents[term as usize] {
                 Consequent::Constant(c) => {
                     finite_constants &= c.lower.is_finite();
                     c.lower
@@ -80,7 +97,7 @@ impl WeightedSugeno {
                 Consequent::IntervalLinear(_) | Consequent::Formula(_) => return None,
             };
             kernel_links.push(SugenoLink {
-                rule: link.rule,
+                rule,
                 constant,
                 coefficients: (start, coefficients.len() as u32),
             });
@@ -96,11 +113,26 @@ impl WeightedSugeno {
         } else {
             0
         };
+        let grouping = grouping.map(|norm| {
+            let mut ranges = Vec::with_capacity(consequents.len());
+            let mut rules = Vec::new();
+            for term in 0..consequents.len() as u32 {
+                let start = rules.len() as u32;
+                rules.extend(links.iter().filter(|l| l.term == term).map(|l| l.rule));
+                ranges.push((start, rules.len() as u32));
+            }
+            Grouping {
+                norm,
+                ranges,
+                rules,
+            }
+        });
         Some(WeightedSugeno {
             links: kernel_links,
             coefficients,
             weighted_sum,
             finite_constants,
+            grouping,
             stride,
         })
     }
@@ -109,6 +141,9 @@ impl WeightedSugeno {
     /// no rule fired).
     #[inline(always)]
     pub(super) fn y(&self, w: &[f64], x: &[f64]) -> f64 {
+        if let Some(grouping) = &self.grouping {
+            return self.y_grouped(grouping, w, x);
+        }
         let mut sum_w = 0.0;
         let mut sum_wz = 0.0;
         if self.finite_constants {
@@ -131,6 +166,32 @@ impl WeightedSugeno {
             sum_wz = sums_wz;
         }
         weighted_y(sum_w, sum_wz, self.weighted_sum)
+    }
+
+    /// [`WeightedSugeno::y`] of a grouped output: each term weighed by the S-norm of its
+    /// links' strengths, an unfired term adding a selected zero as in
+    /// [`WeightedSugeno::products`].
+    #[inline(never)]
+    fn y_grouped(&self, grouping: &Grouping, w: &[f64], x: &[f64]) -> f64 {
+        let mut sum_w = 0.0;
+        let mut sum_wz = 0.0;
+        for (link, &(start, end)) in self.links.iter().zip(&grouping.ranges) {
+            let rules = &grouping.rules[start as usize..end as usize];
+            let g = rules.iter().fold(grouping.norm.identity(), |g, &rule| {
+                grouping.norm.apply(g, w[rule as usize])
+            });
+            let fired = g > 0.0;
+            let gz = g * self.value(link, x);
+            sum_w += if fired { g } else { 0.0 };
+            sum_wz += if fired { gz } else { 0.0 };
+        }
+        weighted_y(sum_w, sum_wz, self.weighted_sum)
+    }
+
+    /// True when the output groups its links by term (the kernel then weighs terms, not
+    /// links).
+    pub(super) fn is_grouped(&self) -> bool {
+        self.grouping.is_some()
     }
 
     /// The sums of strengths and of products `g * z`, an unfired link (strength 0, or
@@ -210,6 +271,7 @@ mod tests {
             coefficients: Vec::new(),
             weighted_sum,
             finite_constants: true,
+            grouping: None,
             stride: 0,
         }
     }
@@ -249,6 +311,7 @@ mod tests {
             coefficients: vec![2.0, -1.0, f64::INFINITY],
             weighted_sum: false,
             finite_constants: false,
+            grouping: None,
             stride: 0,
         };
         assert_eq!(k.y(&[0.5, 0.0], &[0.0, 3.0]), 1.0 + 2.0 * 0.0 - 3.0);
@@ -280,6 +343,7 @@ mod tests {
                 coefficients,
                 weighted_sum: false,
                 finite_constants: false,
+                grouping: None,
                 stride: 0,
             };
             let unrolled = WeightedSugeno {
