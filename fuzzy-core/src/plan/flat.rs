@@ -109,20 +109,7 @@ impl FlatRules {
         }
         Some(flat)
     }
-}
 
-/// The most rules a flat plan fires where the sparse and table routes could skip some.
-const MAX_RULES_OVER_SKIPPING: usize = 32;
-
-/// True when the flat route outruns the routes that skip inactive terms and rules: every
-/// slot grades inline (no general function, whose grading skipping saves) and the rules
-/// are few.
-pub(super) fn outruns_skipping(plan: &Plan) -> bool {
-    plan.rules.len() <= MAX_RULES_OVER_SKIPPING
-        && plan.slot_grades.iter().all(|kernel| kernel.is_inline())
-}
-
-impl FlatRules {
     /// The terms (slots, or derived grades numbered from `n_slots`) and the norm of a
     /// program that folds one norm over its terms: `term (term op)*`, where a term is
     /// `Load s` followed by any hedges and `not`s, and every `op` is `And` or every one
@@ -168,6 +155,17 @@ impl FlatRules {
         }
         Some((terms, norm.unwrap_or(Norm::And(block.and))))
     }
+}
+
+/// The most rules a flat plan fires where the sparse and table routes could skip some.
+const MAX_RULES_OVER_SKIPPING: usize = 32;
+
+/// True when the flat route outruns the routes that skip inactive terms and rules: every
+/// slot grades inline (no general function, whose grading skipping saves) and the rules
+/// are few.
+pub(super) fn outruns_skipping(plan: &Plan) -> bool {
+    plan.rules.len() <= MAX_RULES_OVER_SKIPPING
+        && plan.slot_grades.iter().all(|kernel| kernel.is_inline())
 }
 
 /// How many derived grades a flat plan of `plan` can have at most: one per term of a rule
@@ -258,6 +256,8 @@ impl Plan {
         scratch.w_dirty = true;
         let mut result = Ok(());
         for (output_idx, output) in self.outputs.iter().enumerate() {
+            // The weighted-average kernel here rather than through `Plan::infer`, whose
+            // frame (out of line from this loop) costs more than a small system's kernel.
             let y = match &output.kind {
                 OutputKind::Sugeno {
                     weighted: Some(kernel),

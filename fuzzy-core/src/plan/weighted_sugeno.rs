@@ -1,6 +1,6 @@
-//! Type-1 Takagi-Sugeno outputs with constant or linear consequents, no grouping and no
-//! hedges: the weighted average or sum over (rule, consequent) pairs, with the
-//! consequents' coefficients in one flat array.
+//! Type-1 Takagi-Sugeno outputs with constant or linear consequents and no hedges: the
+//! weighted average or sum over (rule, consequent) pairs, or over terms when grouped, with
+//! the consequents' coefficients in one flat array.
 //!
 //! The general path (`infer.rs`'s `weighted`) skips the links whose rule did not fire
 //! (strength 0, or NaN). This kernel instead evaluates every link's consequent and adds a
@@ -41,6 +41,17 @@ struct Grouping {
     /// Indexed by term: the range of `rules` holding its links' rules.
     ranges: Vec<(u32, u32)>,
     rules: Vec<u32>,
+}
+
+/// Adds strength `g` and product `g * z` to the sums `(sum_w, sum_wz)`, or a selected +0
+/// to each where the rule did not fire (strength 0, or NaN, which fails `>`; see the
+/// module's comment).
+#[inline(always)]
+fn add_weighed(sums: &mut (f64, f64), g: f64, z: f64) {
+    let fired = g > 0.0;
+    let gz = g * z;
+    sums.0 += if fired { g } else { 0.0 };
+    sums.1 += if fired { gz } else { 0.0 };
 }
 
 /// The most coefficients per consequent that [`WeightedSugeno::y`] evaluates unrolled.
@@ -144,48 +155,47 @@ impl WeightedSugeno {
         if let Some(grouping) = &self.grouping {
             return self.y_grouped(grouping, w, x);
         }
-        let mut sum_w = 0.0;
-        let mut sum_wz = 0.0;
-        if self.finite_constants {
+        let (sum_w, sum_wz) = if self.finite_constants {
+            let mut sums = (0.0, 0.0);
             for link in &self.links {
                 let g = w[link.rule as usize];
                 // An unfired rule's strength as +0 (NaN fails `>`).
                 let g = if g > 0.0 { g } else { 0.0 };
-                sum_w += g;
-                sum_wz += g * link.constant;
+                sums.0 += g;
+                sums.1 += g * link.constant;
             }
+            sums
         } else {
-            let (sums_w, sums_wz) = match self.stride {
+            match self.stride {
                 1 => self.linear_rows::<1>(w, x),
                 2 => self.linear_rows::<2>(w, x),
                 3 => self.linear_rows::<3>(w, x),
                 4 => self.linear_rows::<4>(w, x),
-                _ => self.products(w, |link| self.value(link, x)),
-            };
-            sum_w = sums_w;
-            sum_wz = sums_wz;
-        }
+                _ => {
+                    let mut sums = (0.0, 0.0);
+                    for link in &self.links {
+                        add_weighed(&mut sums, w[link.rule as usize], self.value(link, x));
+                    }
+                    sums
+                }
+            }
+        };
         weighted_y(sum_w, sum_wz, self.weighted_sum)
     }
 
     /// [`WeightedSugeno::y`] of a grouped output: each term weighed by the S-norm of its
-    /// links' strengths, an unfired term adding a selected zero as in
-    /// [`WeightedSugeno::products`].
+    /// links' strengths.
     #[inline(never)]
     fn y_grouped(&self, grouping: &Grouping, w: &[f64], x: &[f64]) -> f64 {
-        let mut sum_w = 0.0;
-        let mut sum_wz = 0.0;
+        let mut sums = (0.0, 0.0);
         for (link, &(start, end)) in self.links.iter().zip(&grouping.ranges) {
             let rules = &grouping.rules[start as usize..end as usize];
             let g = rules.iter().fold(grouping.norm.identity(), |g, &rule| {
                 grouping.norm.apply(g, w[rule as usize])
             });
-            let fired = g > 0.0;
-            let gz = g * self.value(link, x);
-            sum_w += if fired { g } else { 0.0 };
-            sum_wz += if fired { gz } else { 0.0 };
+            add_weighed(&mut sums, g, self.value(link, x));
         }
-        weighted_y(sum_w, sum_wz, self.weighted_sum)
+        weighted_y(sums.0, sums.1, self.weighted_sum)
     }
 
     /// True when the output groups its links by term (the kernel then weighs terms, not
@@ -194,40 +204,19 @@ impl WeightedSugeno {
         self.grouping.is_some()
     }
 
-    /// The sums of strengths and of products `g * z`, an unfired link (strength 0, or
-    /// NaN, which fails `>`) adding +0 to both (see the module's comment).
-    #[inline(always)]
-    fn products(&self, w: &[f64], z: impl Fn(&SugenoLink) -> f64) -> (f64, f64) {
-        let mut sum_w = 0.0;
-        let mut sum_wz = 0.0;
-        for link in &self.links {
-            let g = w[link.rule as usize];
-            let fired = g > 0.0;
-            let gz = g * z(link);
-            sum_w += if fired { g } else { 0.0 };
-            sum_wz += if fired { gz } else { 0.0 };
-        }
-        (sum_w, sum_wz)
-    }
-
-    /// [`WeightedSugeno::products`] of linear consequents of `N` coefficients each, the
-    /// coefficients in rows of `N`: `Linear::eval`'s fold, unrolled.
+    /// The sums of strengths and of products over linear consequents of `N` coefficients
+    /// each, the coefficients in rows of `N`: `Linear::eval`'s fold, unrolled.
     #[inline(always)]
     fn linear_rows<const N: usize>(&self, w: &[f64], x: &[f64]) -> (f64, f64) {
         let Some(x) = x.first_chunk::<N>() else {
             unreachable!("a linear consequent has at most one coefficient per input")
         };
-        let mut sum_w = 0.0;
-        let mut sum_wz = 0.0;
+        let mut sums = (0.0, 0.0);
         for (link, row) in self.links.iter().zip(self.coefficients.chunks_exact(N)) {
-            let g = w[link.rule as usize];
-            let fired = g > 0.0;
             let z = (0..N).fold(link.constant, |acc, i| acc + row[i] * x[i]);
-            let gz = g * z;
-            sum_w += if fired { g } else { 0.0 };
-            sum_wz += if fired { gz } else { 0.0 };
+            add_weighed(&mut sums, w[link.rule as usize], z);
         }
-        (sum_w, sum_wz)
+        sums
     }
 
     /// The consequent of the output's link `link_idx` (indexed from its first link) at the
