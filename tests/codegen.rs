@@ -145,6 +145,57 @@ fn run(lang: Lang, float: Float, systems: &[Loaded], n_points: usize) -> Vec<ver
     reports
 }
 
+/// Every language and precision the generator writes.
+const TARGETS: [(Lang, Float); 4] = [
+    (Lang::C, Float::F64),
+    (Lang::C, Float::F32),
+    (Lang::Rust, Float::F64),
+    (Lang::Rust, Float::F32),
+];
+
+/// Values compared in one language and precision.
+struct Totals {
+    identical: usize,
+    values: usize,
+    largest: f64,
+}
+
+/// Runs `variants` in every language and precision on `n_points` points each; each report
+/// out of its bound, or (with `f64_bit_for_bit`) an f64 report not bit for bit, goes to
+/// `failures`. Returns the totals of each target, in [`TARGETS`] order.
+fn check_every_target(
+    variants: &[Loaded],
+    n_points: usize,
+    f64_bit_for_bit: bool,
+    failures: &mut Vec<String>,
+) -> Vec<(Lang, Float, Totals)> {
+    let mut totals = Vec::new();
+    for (lang, float) in TARGETS {
+        let reports = run(lang, float, variants, n_points);
+        let mut t = Totals {
+            identical: 0,
+            values: 0,
+            largest: 0.0,
+        };
+        for (s, report) in variants.iter().zip(&reports) {
+            let exact =
+                !f64_bit_for_bit || float == Float::F32 || report.n_identical == report.n_values;
+            if !report.within_bound(float) || !exact {
+                failures.push(format!(
+                    "{lang:?} {float:?} {}: {}",
+                    s.name,
+                    report.summary(float)
+                ));
+            }
+            t.largest = t.largest.max(report.max_diff);
+            t.identical += report.n_identical;
+            t.values += report.n_values;
+        }
+        totals.push((lang, float, t));
+    }
+    totals
+}
+
 #[test]
 fn generated_code_matches_the_engine() {
     let (systems, refused) = load_all();
@@ -169,12 +220,7 @@ fn generated_code_matches_the_engine() {
 
     let mut summary = Vec::new();
     let mut failures = Vec::new();
-    for (lang, float) in [
-        (Lang::C, Float::F64),
-        (Lang::C, Float::F32),
-        (Lang::Rust, Float::F64),
-        (Lang::Rust, Float::F32),
-    ] {
+    for (lang, float) in TARGETS {
         let reports = run(lang, float, &systems, POINTS);
         let mut largest: (f64, &str) = (0.0, "");
         let mut identical = 0;
@@ -252,30 +298,14 @@ fn every_reducer_matches_the_engine() {
     }
     assert!(variants.len() >= 14 * 14, "{} variants", variants.len());
     let mut failures = Vec::new();
-    for (lang, float) in [
-        (Lang::C, Float::F64),
-        (Lang::C, Float::F32),
-        (Lang::Rust, Float::F64),
-        (Lang::Rust, Float::F32),
-    ] {
-        let reports = run(lang, float, &variants, REDUCER_POINTS);
-        let (mut largest, mut identical, mut values) = (0.0f64, 0, 0);
-        for (s, report) in variants.iter().zip(&reports) {
-            if !report.within_bound(float) {
-                failures.push(format!(
-                    "{lang:?} {float:?} {}: {}",
-                    s.name,
-                    report.summary(float)
-                ));
-            }
-            largest = largest.max(report.max_diff);
-            identical += report.n_identical;
-            values += report.n_values;
-        }
+    for (lang, float, t) in check_every_target(&variants, REDUCER_POINTS, false, &mut failures) {
         println!(
             "{lang:?} {float:?}: {} IT2 system-reducer pairs x {REDUCER_POINTS} points, \
-             {identical} of {values} values bit for bit, largest difference {largest:e}",
-            variants.len()
+             {} of {} values bit for bit, largest difference {:e}",
+            variants.len(),
+            t.identical,
+            t.values,
+            t.largest
         );
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
@@ -315,24 +345,7 @@ fn activations_and_previous_match_the_engine() {
         }
     }
     let mut failures = Vec::new();
-    for (lang, float) in [
-        (Lang::C, Float::F64),
-        (Lang::C, Float::F32),
-        (Lang::Rust, Float::F64),
-        (Lang::Rust, Float::F32),
-    ] {
-        let reports = run(lang, float, &variants, POINTS);
-        for (s, report) in variants.iter().zip(&reports) {
-            let f64_exact = float == Float::F32 || report.n_identical == report.n_values;
-            if !report.within_bound(float) || !f64_exact {
-                failures.push(format!(
-                    "{lang:?} {float:?} {}: {}",
-                    s.name,
-                    report.summary(float)
-                ));
-            }
-        }
-    }
+    check_every_target(&variants, POINTS, true, &mut failures);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
@@ -377,24 +390,11 @@ fn formulas_match_the_engine() {
         system,
     }];
     let mut failures = Vec::new();
-    for (lang, float) in [
-        (Lang::C, Float::F64),
-        (Lang::C, Float::F32),
-        (Lang::Rust, Float::F64),
-        (Lang::Rust, Float::F32),
-    ] {
-        let reports = run(lang, float, &variants, POINTS);
-        for (s, report) in variants.iter().zip(&reports) {
-            let f64_exact = float == Float::F32 || report.n_identical == report.n_values;
-            if !report.within_bound(float) || !f64_exact {
-                failures.push(format!(
-                    "{lang:?} {float:?} {}: {}",
-                    s.name,
-                    report.summary(float)
-                ));
-            }
-            println!("{lang:?} {float:?} {}: {}", s.name, report.summary(float));
-        }
+    for (lang, float, t) in check_every_target(&variants, POINTS, true, &mut failures) {
+        println!(
+            "{lang:?} {float:?} formulas.fz: {} of {} values bit for bit, largest difference {:e}",
+            t.identical, t.values, t.largest
+        );
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
@@ -472,31 +472,14 @@ fn exact_defuzzification_matches_the_engine() {
         variants.len()
     );
     let mut failures = Vec::new();
-    for (lang, float) in [
-        (Lang::C, Float::F64),
-        (Lang::C, Float::F32),
-        (Lang::Rust, Float::F64),
-        (Lang::Rust, Float::F32),
-    ] {
-        let reports = run(lang, float, &variants, POINTS);
-        let (mut largest, mut identical, mut values) = (0.0f64, 0, 0);
-        for (s, report) in variants.iter().zip(&reports) {
-            let f64_exact = float == Float::F32 || report.n_identical == report.n_values;
-            if !report.within_bound(float) || !f64_exact {
-                failures.push(format!(
-                    "{lang:?} {float:?} {}: {}",
-                    s.name,
-                    report.summary(float)
-                ));
-            }
-            largest = largest.max(report.max_diff);
-            identical += report.n_identical;
-            values += report.n_values;
-        }
+    for (lang, float, t) in check_every_target(&variants, POINTS, true, &mut failures) {
         println!(
             "{lang:?} {float:?}: {} variants ({closed} outputs in closed form) x {POINTS} \
-             points, {identical} of {values} values bit for bit, largest difference {largest:e}",
-            variants.len()
+             points, {} of {} values bit for bit, largest difference {:e}",
+            variants.len(),
+            t.identical,
+            t.values,
+            t.largest
         );
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
