@@ -174,6 +174,7 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
         helpers,
         tables,
         body,
+        refusals,
         inputs,
         outputs,
         uses_math,
@@ -230,6 +231,17 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
         "#include <math.h> /* NAN and INFINITY only: no libm call */\n"
     };
     let bounds = |vars: &[Variable], pick: fn(&Variable) -> f64| bounds(&C, *float, vars, pick);
+    // Straight-line code is inlined into the batch's loop, which vectorizes then; code
+    // optimized for size keeps one copy.
+    let inline = if has_loops(interface) {
+        format!("#define {upper}_INLINE\n\n")
+    } else {
+        format!(
+            "#if defined(__GNUC__) && !defined(__OPTIMIZE_SIZE__)\n\
+             #define {upper}_INLINE inline __attribute__((always_inline))\n\
+             #else\n#define {upper}_INLINE inline\n#endif\n\n"
+        )
+    };
     let _ = write!(
         c,
         "{header}\n{math}#include <stddef.h>\n#include \"{name}.h\"\n\n\
@@ -243,13 +255,15 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
          static void refuse({t} out[{upper}_OUTPUTS]) {{\n    \
          for (size_t k = 0; k < {upper}_OUTPUTS; k++) out[k] = {};\n}}\n\n\
          {helpers}{tables}\
-         void {name}_eval({state_param}const {t} in[{upper}_INPUTS], {t} out[{upper}_OUTPUTS]) {{\n{body}}}\n\n\
-         void {name}_eval_batch({state_param}size_t n, const {t} *const in[], {t} *const out[]) {{\n    \
-         for (size_t j = 0; j < n; j++) {{\n        \
-         {t} x[{upper}_INPUTS];\n        {t} y[{upper}_OUTPUTS];\n        \
-         for (size_t i = 0; i < {upper}_INPUTS; i++) x[i] = in[i][j];\n        \
-         {name}_eval({state_arg}x, y);\n        \
-         for (size_t k = 0; k < {upper}_OUTPUTS; k++) out[k][j] = y[k];\n    }}\n}}\n",
+         /* True where the engine refuses the point (every output NaN); `point` assumes not. */\n\
+         static int refused(const {t} in[{upper}_INPUTS]) {{\n    return {};\n}}\n\n\
+         {inline}\
+         /* One admitted point. */\n\
+         static {upper}_INLINE void point({state_param}const {t} in[{upper}_INPUTS], {t} out[{upper}_OUTPUTS]) {{\n{body}}}\n\n\
+         void {name}_eval({state_param}const {t} in[{upper}_INPUTS], {t} out[{upper}_OUTPUTS]) {{\n    \
+         if (refused(in)) {{\n        refuse(out);\n        return;\n    }}\n    \
+         point({state_arg}in, out);\n}}\n\n\
+         void {name}_eval_batch({state_param}size_t n, const {t} *const in[], {t} *const out[]) {{\n{}}}\n",
         names(inputs),
         bounds(inputs, |v| v.1),
         bounds(inputs, |v| v.2),
@@ -257,8 +271,88 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
         bounds(outputs, |v| v.1),
         bounds(outputs, |v| v.2),
         C.nan(*float),
+        refused_expr(refusals),
+        batch_body(interface, state_arg),
     );
     vec![(format!("{name}.h"), h), (format!("{name}.c"), c)]
+}
+
+/// The refusals as one expression (`|`, not `||`: no branch in a batch's loop).
+fn refused_expr(refusals: &[String]) -> String {
+    if refusals.is_empty() {
+        return "0".to_string();
+    }
+    let parts: Vec<String> = refusals.iter().map(|r| format!("({r})")).collect();
+    parts.join(" | ")
+}
+
+/// True when the helpers or the body loop (C spells every loop the generator writes
+/// `for (` or `while (`).
+fn has_loops(interface: &Interface<'_>) -> bool {
+    [&interface.helpers, &interface.body]
+        .iter()
+        .any(|text| text.contains("for (") || text.contains("while ("))
+}
+
+/// The statements of `NAME_eval_batch`. Where the code has no loop, every point goes
+/// through `point` in a loop without a branch out, which the compiler can vectorize across
+/// points (restrict columns: an output column never aliases an input one); straight-line
+/// arithmetic is harmless on a refused point, whose outputs a second pass overwrites with
+/// NaN. A stateful system's points depend on the ones before, and a loop (sampling,
+/// sorting, iterating) is not to be run on a refused point, so those evaluate point by
+/// point through `NAME_eval`.
+fn batch_body(interface: &Interface<'_>, state_arg: &str) -> String {
+    let Interface {
+        name,
+        float,
+        inputs,
+        outputs,
+        stateful,
+        ..
+    } = interface;
+    let loops = has_loops(interface);
+    let t = C.float_type(*float);
+    let upper = name.to_ascii_uppercase();
+    let mut text = String::new();
+    if *stateful || loops {
+        let _ = write!(
+            text,
+            "    for (size_t j = 0; j < n; j++) {{\n        \
+             {t} x[{upper}_INPUTS];\n        {t} y[{upper}_OUTPUTS];\n        \
+             for (size_t i = 0; i < {upper}_INPUTS; i++) x[i] = in[i][j];\n        \
+             {name}_eval({state_arg}x, y);\n        \
+             for (size_t k = 0; k < {upper}_OUTPUTS; k++) out[k][j] = y[k];\n    }}\n"
+        );
+        return text;
+    }
+    for i in 0..inputs.len() {
+        let _ = writeln!(text, "    const {t} *restrict in{i} = in[{i}];");
+    }
+    for k in 0..outputs.len() {
+        let _ = writeln!(text, "    {t} *restrict out{k} = out[{k}];");
+    }
+    let row: Vec<String> = (0..inputs.len()).map(|i| format!("in{i}[j]")).collect();
+    let row = row.join(", ");
+    let _ = write!(
+        text,
+        "    for (size_t j = 0; j < n; j++) {{\n        \
+         const {t} x[{upper}_INPUTS] = {{{row}}};\n        {t} y[{upper}_OUTPUTS];\n        \
+         point(x, y);\n"
+    );
+    for k in 0..outputs.len() {
+        let _ = writeln!(text, "        out{k}[j] = y[{k}];");
+    }
+    let _ = write!(
+        text,
+        "    }}\n    for (size_t j = 0; j < n; j++) {{\n        \
+         const {t} x[{upper}_INPUTS] = {{{row}}};\n        \
+         if (refused(x)) {{\n"
+    );
+    for k in 0..outputs.len() {
+        let _ = writeln!(text, "            out{k}[j] = {};", C.nan(*float));
+    }
+    text.push_str("        }\n    }\n");
+    text
 }
 
 /// A C string literal's contents.

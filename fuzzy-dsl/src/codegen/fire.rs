@@ -260,6 +260,50 @@ impl<'a> Gen<'a> {
 }
 
 /// `comparison.holds(a, b)` as an expression.
+impl Gen<'_> {
+    /// By rule: true when the type-1 strength is never NaN and never negative at admitted
+    /// inputs, so that adding it unconditionally equals adding it where it is positive (a
+    /// zero adds nothing to a sum that starts at +0). Its terms are plain
+    /// ([`grade::is_plain`]) without hedges, under `not`, minimum, product, maximum and the
+    /// probabilistic sum, with a finite non-negative weight, in a block of `General`
+    /// activation.
+    pub(super) fn plain_strengths(&self) -> Vec<bool> {
+        let inputs = self.system.inputs();
+        let plain_term =
+            |input: usize, term: usize| grade::is_plain(inputs[input].terms()[term].mf.upper());
+        let mut plain = Vec::new();
+        for block in self.system.blocks() {
+            let norms = matches!(block.and, TNorm::Minimum | TNorm::Product)
+                && matches!(block.or, SNorm::Maximum | SNorm::ProbabilisticSum)
+                && block.activation == Activation::General;
+            for rule in &block.rules {
+                plain.push(
+                    !self.two()
+                        && norms
+                        && rule.weight.is_finite()
+                        && rule.weight >= 0.0
+                        && plain_antecedent(&rule.antecedent, &plain_term),
+                );
+            }
+        }
+        plain
+    }
+}
+
+fn plain_antecedent(a: &Antecedent, plain_term: &impl Fn(usize, usize) -> bool) -> bool {
+    match a {
+        Antecedent::Is {
+            input,
+            term,
+            hedges,
+        } => hedges.is_empty() && plain_term(input.0, term.0),
+        Antecedent::Not(inner) => plain_antecedent(inner, plain_term),
+        Antecedent::And(x, y) | Antecedent::Or(x, y) => {
+            plain_antecedent(x, plain_term) && plain_antecedent(y, plain_term)
+        }
+    }
+}
+
 pub(super) fn comparison_expr(comparison: fuzzy_core::Comparison, a: &str, b: &str) -> String {
     use fuzzy_core::Comparison as C;
     let op = match comparison {

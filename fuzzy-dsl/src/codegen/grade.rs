@@ -14,8 +14,7 @@ impl<'a> Gen<'a> {
         x: &str,
         suffix: &str,
     ) -> Result<(), CodegenError> {
-        let upper_unit = self.shape(mf.upper().shape(), x)?;
-        let upper = self.scaled(mf.upper().height(), &upper_unit);
+        let upper = self.at_height(mf.upper().shape(), x, mf.upper().height())?;
         if !self.two() {
             self.body.let_(&format!("mu_{suffix}"), &upper);
             return Ok(());
@@ -32,8 +31,22 @@ impl<'a> Gen<'a> {
                 let min = self.fmin(&l, &hi);
                 self.body.let_(&lo, &min);
             }
+            Lower::Scaled { height, lag, split } if lag == &[0.0, 0.0] && is_plain(mf.upper()) => {
+                // No lag: `(unit - 0) / (1 - 0)` is `unit` exactly, whichever side, and a
+                // plain grade is never below 0: the lower grade is the shape at its height,
+                // capped by the upper one (neither is NaN: min_num is the plain select).
+                self.body.let_(&hi, &upper);
+                let scaled = format!("scaled_{suffix}");
+                let l = self.at_height(mf.upper().shape(), x, *height)?;
+                self.body.let_(&scaled, &l);
+                let min = self
+                    .syntax
+                    .select(&format!("{scaled} < {hi}"), &scaled, &hi);
+                self.body.let_(&lo, &min);
+            }
             Lower::Scaled { height, lag, split } => {
                 let unit = format!("unit_{suffix}");
+                let upper_unit = self.shape(mf.upper().shape(), x)?;
                 self.body.let_(&unit, &upper_unit);
                 let up = self.scaled(mf.upper().height(), &unit);
                 self.body.let_(&hi, &up);
@@ -111,8 +124,21 @@ impl<'a> Gen<'a> {
 
     /// `Mf::eval` at `x` as an expression.
     pub(super) fn mf(&mut self, mf: &Mf, x: &str) -> Result<String, CodegenError> {
-        let unit = self.shape(mf.shape(), x)?;
-        Ok(self.scaled(mf.height(), &unit))
+        self.at_height(mf.shape(), x, mf.height())
+    }
+
+    /// `height * eval_shape(shape, x)` as an expression.
+    pub(super) fn at_height(
+        &mut self,
+        shape: &Shape,
+        x: &str,
+        height: f64,
+    ) -> Result<String, CodegenError> {
+        if let Some(call) = self.lines(shape, x, height) {
+            return Ok(call);
+        }
+        let unit = self.shape(shape, x)?;
+        Ok(self.scaled(height, &unit))
     }
 
     pub(super) fn lagged_helper(&mut self) {
@@ -143,8 +169,68 @@ impl<'a> Gen<'a> {
         });
     }
 
+    /// `height * eval_shape(shape, x)` for the triangles and trapezoids of finite, increasing
+    /// parameters, written as lines without a branch: the lower of the rising and the
+    /// falling line (and 1, for a trapezoid), at least 0, is eval_shape's value bit for bit
+    /// (left of the peak the rising line rounds to at most 1 and the falling one to at least
+    /// 1, and the other way round). The height multiplies each line before the minimum: the
+    /// same value for a positive height, since multiplying by it keeps the order, rounding
+    /// too; and no product after a select, which a compiler would move into its arms.
+    fn lines(&mut self, shape: &Shape, x: &str, height: f64) -> Option<String> {
+        if !(height > 0.0 && height.is_finite()) {
+            return None;
+        }
+        let (name, params, lines): (_, &[f64], _) = match shape {
+            Shape::Triangle { a, b, c } if is_finite_increasing(&[*a, *b, *c]) => (
+                "mf_triangle_lines",
+                &[*a, *b, *c][..],
+                ("(x - p0) / (p1 - p0)", "(p2 - x) / (p2 - p1)"),
+            ),
+            Shape::Trapezoid { a, b, c, d }
+                if is_finite_increasing(&[*a, *b, *d]) && b <= c && c < d =>
+            {
+                (
+                    "mf_trapezoid_lines",
+                    &[*a, *b, *c, *d][..],
+                    ("(x - p0) / (p1 - p0)", "(p3 - x) / (p3 - p2)"),
+                )
+            }
+            _ => return None,
+        };
+        let trapezoid = params.len() == 4;
+        self.helper(name, |e| {
+            let mut list = vec![Param::Scalar("x")];
+            let names = ["p0", "p1", "p2", "p3"];
+            list.extend(names[..params.len()].iter().map(|p| Param::Scalar(p)));
+            list.push(Param::Scalar("height"));
+            let open = e.syntax.helper_open(name, &list, false, e.float);
+            e.open(&open);
+            let zero = e.num(0.0);
+            e.let_("rise", &format!("height * ({})", lines.0));
+            e.let_("fall", &format!("height * ({})", lines.1));
+            let mut m = e.select("rise < fall", "rise", "fall");
+            if trapezoid {
+                e.let_("m", &m);
+                m = e.select("m < height", "m", "height");
+            }
+            e.let_("top", &m);
+            let sel = e.select(&format!("{zero} > top"), &zero, "top");
+            e.ret(&sel);
+            e.close();
+        });
+        let args: Vec<String> = params.iter().map(|&v| self.num(v)).collect();
+        Some(format!(
+            "{name}({x}, {}, {})",
+            args.join(", "),
+            self.num(height)
+        ))
+    }
+
     /// `eval_shape(shape, x)` as an expression (a call of a helper written once).
     pub(super) fn shape(&mut self, shape: &Shape, x: &str) -> Result<String, CodegenError> {
+        if let Some(call) = self.lines(shape, x, 1.0) {
+            return Ok(call);
+        }
         let n = |g: &Gen<'_>, v: f64| g.num(v);
         Ok(match *shape {
             Shape::Triangle { a, b, c } => {
@@ -542,4 +628,21 @@ impl<'a> Gen<'a> {
             });
         }
     }
+}
+
+/// Strictly increasing finite values.
+fn is_finite_increasing(values: &[f64]) -> bool {
+    values.iter().all(|v| v.is_finite()) && values.windows(2).all(|w| w[0] < w[1])
+}
+
+/// True when a function's grade is never NaN at a number (infinities included) and lies in
+/// [0, 1]: the shapes written as lines above, and Gaussians of finite, non-zero width.
+pub(super) fn is_plain(mf: &Mf) -> bool {
+    let shape = match *mf.shape() {
+        Shape::Triangle { a, b, c } => is_finite_increasing(&[a, b, c]),
+        Shape::Trapezoid { a, b, c, d } => is_finite_increasing(&[a, b, d]) && b <= c && c < d,
+        Shape::Gaussian { mean, sigma } => mean.is_finite() && sigma.is_finite() && sigma != 0.0,
+        _ => false,
+    };
+    shape && (0.0..=1.0).contains(&mf.height())
 }

@@ -63,8 +63,24 @@ impl<'a> Gen<'a> {
                 }
             }
             None => {
+                let plain = self.plain_strengths();
                 for link in links {
                     let w = format!("w_{}", link.rule);
+                    let constant = match &output.terms()[link.term].set {
+                        OutputSet::Constant(c) if c.lower.is_finite() => Some(c.lower),
+                        _ => None,
+                    };
+                    if let Some(z) = constant.filter(|_| plain[link.rule] && link.hedges.is_empty())
+                    {
+                        // Added unconditionally (`plain_strengths`); w * 0 is +0, which adds
+                        // nothing.
+                        self.body.set(&sw, &format!("{sw} + {w}"));
+                        if z != 0.0 {
+                            self.body
+                                .set(&swz, &format!("{swz} + {w} * {}", self.num(z)));
+                        }
+                        continue;
+                    }
                     self.body.if_(&format!("{w} > {zero}"));
                     let g = if link.hedges.is_empty() {
                         w.clone()
@@ -81,13 +97,16 @@ impl<'a> Gen<'a> {
                 }
             }
         }
-        self.body.if_(&format!("{sw} > {zero}"));
-        if weighted_sum {
-            self.body.set(y, &swz);
+        // Selects rather than a branch around the division, which a compiler may not
+        // make conditional (it could trap): nothing fired divides by NaN, giving NaN.
+        let fired = format!("{sw} > {zero}");
+        let value = if weighted_sum {
+            self.syntax.select(&fired, &swz, y)
         } else {
-            self.body.set(y, &format!("{swz} / {sw}"));
-        }
-        self.body.close();
+            let nan = self.syntax.nan(self.float);
+            format!("{swz} / {}", self.syntax.select(&fired, &sw, &nan))
+        };
+        self.body.set(y, &value);
         Ok(())
     }
 

@@ -207,6 +207,9 @@ pub(crate) struct Interface<'a> {
     pub(crate) helpers: String,
     pub(crate) tables: String,
     pub(crate) body: String,
+    /// The conditions on the raw inputs under which the engine refuses a point (every
+    /// output NaN); the body assumes none holds.
+    pub(crate) refusals: Vec<String>,
     /// `(name, min, max)` of each input.
     pub(crate) inputs: Vec<syntax::Variable>,
     pub(crate) outputs: Vec<syntax::Variable>,
@@ -250,6 +253,7 @@ pub fn generate(system: &System, options: &Options) -> Result<Generated, Codegen
         body: Emitter::new(syntax, options.float),
         helpers: Vec::new(),
         tables: String::new(),
+        refusals: Vec::new(),
         uses_math: false,
         n_tables: 0,
         stateful: system
@@ -271,6 +275,7 @@ pub fn generate(system: &System, options: &Options) -> Result<Generated, Codegen
         helpers: gen.helpers.iter().map(|(_, text)| text.as_str()).collect(),
         tables: gen.tables.clone(),
         body: gen.body.text.clone(),
+        refusals: gen.refusals.clone(),
         inputs: system
             .inputs()
             .iter()
@@ -309,6 +314,8 @@ struct Gen<'a> {
     helpers: Vec<(String, String)>,
     /// File-scope constant tables.
     tables: String,
+    /// The admission's refusals ([`Interface::refusals`]).
+    refusals: Vec<String>,
     uses_math: bool,
     n_tables: usize,
     /// True when an output's no-fire policy or a formula reads the previous outputs.

@@ -7,30 +7,42 @@ impl<'a> Gen<'a> {
     /// The point reducers from their sums `(sum lo c, sum lo, sum hi c, sum hi)`
     /// (`nie_tan_of`, `bmm_of`).
     pub(super) fn point_of_sums(&mut self, reducer: TypeReducer, sums: &[String], y: &str) {
-        let zero = self.num(0.0);
+        let (zero, nan) = (self.num(0.0), self.syntax.nan(self.float));
         let (lo_c, lo_sum, hi_c, hi_sum) = (&sums[0], &sums[1], &sums[2], &sums[3]);
         match reducer {
+            // Divisions by a selected NaN where the engine returns NaN, rather than a branch
+            // around them: a compiler may not make a division conditional (it could trap).
             TypeReducer::NieTan => {
-                self.body.if_(&format!("{hi_sum} > {zero}"));
-                self.body
-                    .set(y, &format!("({lo_c} + {hi_c}) / ({lo_sum} + {hi_sum})"));
-                self.body.close();
+                let den = self.syntax.select(
+                    &format!("{hi_sum} > {zero}"),
+                    &format!("{lo_sum} + {hi_sum}"),
+                    &nan,
+                );
+                self.body.set(y, &format!("({lo_c} + {hi_c}) / {den}"));
             }
             TypeReducer::Bmm { m, n } | TypeReducer::Lbmm { m, n } => {
-                self.body
-                    .if_(&format!("{hi_sum} > {zero} && {lo_sum} == {lo_sum}"));
                 let upper = self.body.fresh("upper");
-                self.body.let_(&upper, &format!("{hi_c} / {hi_sum}"));
-                let lower = self.syntax.select(
-                    &format!("{lo_sum} > {zero}"),
-                    &format!("{lo_c} / {lo_sum}"),
-                    &upper,
+                let hi_den = self.syntax.select(
+                    &format!("{hi_sum} > {zero} && {lo_sum} == {lo_sum}"),
+                    hi_sum,
+                    &nan,
                 );
+                self.body.let_(&upper, &format!("{hi_c} / {hi_den}"));
+                // The lower end's mean where its sum is positive, else the upper end's: one
+                // division of selected operands.
+                let lower = self.body.fresh("lower");
+                let (num, den) = (self.body.fresh("num"), self.body.fresh("den"));
+                let has_lower = format!("{lo_sum} > {zero}");
+                let sel = self.syntax.select(&has_lower, lo_c, hi_c);
+                self.body.let_(&num, &sel);
+                let sel = self.syntax.select(&has_lower, lo_sum, &hi_den);
+                self.body.let_(&den, &sel);
+                self.body.let_(&lower, &format!("{num} / {den}"));
+                let pick = lower;
                 self.body.set(
                     y,
-                    &format!("{} * {lower} + {} * {upper}", self.num(m), self.num(n)),
+                    &format!("{} * {pick} + {} * {upper}", self.num(m), self.num(n)),
                 );
-                self.body.close();
             }
             _ => {}
         }

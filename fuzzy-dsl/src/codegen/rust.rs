@@ -173,6 +173,7 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
         helpers,
         tables,
         body,
+        refusals,
         inputs,
         outputs,
         uses_math: _,
@@ -222,9 +223,12 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
          const NAN: {t} = {t}::NAN;\n\n\
          {state_decl}\
          {helpers}{tables}\
+         /// True where the engine refuses the point (every output NaN).\n\
+         fn refused(input: &[{t}; INPUTS]) -> bool {{\n    {}\n}}\n\n\
          /// Evaluates one point: `input[i]` is input `i`; output `k` is element `k`.\n\
          #[must_use]\n\
          pub fn eval({state_param}input: &[{t}; INPUTS]) -> [{t}; OUTPUTS] {{\n    \
+         if refused(input) {{\n        return [NAN; OUTPUTS];\n    }}\n    \
          let mut out: [{t}; OUTPUTS] = [0.0; OUTPUTS];\n{body}    out\n}}\n\n\
          /// Evaluates points by columns: `input[i][j]` is input `i` of point `j`, and\n\
          /// `output[k][j]` receives output `k`. Evaluates as many points as the shortest\n\
@@ -245,8 +249,18 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
         names(outputs),
         bounds(outputs, |v| v.1),
         bounds(outputs, |v| v.2),
+        refused_expr(refusals),
     );
     vec![(format!("{name}.rs"), text)]
+}
+
+/// The refusals as one expression.
+fn refused_expr(refusals: &[String]) -> String {
+    if refusals.is_empty() {
+        return "false".to_string();
+    }
+    let parts: Vec<String> = refusals.iter().map(|r| format!("({r})")).collect();
+    parts.join(" || ")
 }
 
 /// Line comments from comment lines.

@@ -9,31 +9,27 @@ impl<'a> Gen<'a> {
         let s = self.system;
         self.check_supported()?;
         let refuse = self.syntax.refuse();
-        // Inputs: admitted as `InputPlan::admit` does, NaN refusing the point.
+        // Inputs: admitted as `InputPlan::admit` does. The points it refuses (NaN, or out of
+        // range under `Error`) are the language layout's test before the body, so that a
+        // batch can run the body on every point and overwrite the refused ones after.
         for (i, input) in s.inputs().iter().enumerate() {
             let (min, max) = input.range();
             let (lo, hi) = (self.num(min), self.num(max));
             let x = format!("x{i}");
             let value = self.input_ref(i);
-            self.body.var(&x, &value);
-            match input.out_of_range() {
-                OutOfRange::AsIs => {}
-                OutOfRange::Clamp => {
-                    self.body.if_(&format!("{x} < {lo}"));
-                    self.body.set(&x, &lo);
-                    self.body.else_if(&format!("{x} > {hi}"));
-                    self.body.set(&x, &hi);
-                    self.body.close();
-                }
-                OutOfRange::Error => {
-                    self.body.if_(&format!("{x} < {lo} || {x} > {hi}"));
-                    self.body.line(&refuse);
-                    self.body.close();
-                }
+            if input.out_of_range() == OutOfRange::Error {
+                self.refusals
+                    .push(format!("{value} < {lo} || {value} > {hi}"));
             }
-            self.body.if_(&format!("{x} != {x}"));
-            self.body.line(&refuse);
-            self.body.close();
+            self.refusals.push(format!("{value} != {value}"));
+            self.body.var(&x, &value);
+            if input.out_of_range() == OutOfRange::Clamp {
+                self.body.if_(&format!("{x} < {lo}"));
+                self.body.set(&x, &lo);
+                self.body.else_if(&format!("{x} > {hi}"));
+                self.body.set(&x, &hi);
+                self.body.close();
+            }
         }
         // Grades of the terms some live rule reads (dead terms are gone).
         let live = self.live_rules();
