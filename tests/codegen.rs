@@ -584,3 +584,160 @@ fn generated_rust_is_no_std() {
     ]);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A seeded xorshift64* stream for the random systems below.
+struct Stream(u64);
+
+impl Stream {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+
+    /// A whole number in `0..n`.
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+/// A random rule table over partitions, as `.fz` text: 1 to 3 inputs on [-2, 2] of 2 to 5
+/// triangles each (corners on the quarters, which the checked points' grid meets; gaps
+/// between neighbours; some heights below 1; declared out of peak order), the full grid of
+/// rules under the minimum or the product with the inputs in one random order, listed in
+/// a random lexicographic order or (one system in four) shuffled, some weights below 1,
+/// and one or two outputs of constants, weighted average or sum.
+fn window_source(seed: u64) -> String {
+    let mut rng = Stream(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
+    let q = |v: i64| format!("{}", v as f64 / 4.0);
+    let n_inputs = 1 + rng.below(3);
+    let mut text = format!(
+        "system \"window {seed}\" {{\n  and = {}\n}}\n",
+        ["prod", "min"][rng.below(2)]
+    );
+    let mut sizes = Vec::new();
+    for i in 0..n_inputs {
+        let n = 2 + rng.below(4);
+        sizes.push(n);
+        // Peaks in quarters of [-2, 2], strictly increasing.
+        let mut peaks: Vec<i64> = Vec::new();
+        let mut at = -8 + rng.below(3) as i64;
+        for _ in 0..n {
+            peaks.push(at);
+            at += 1 + rng.below(4) as i64;
+        }
+        let mut terms: Vec<String> = (0..n)
+            .map(|t| {
+                let left = if t == 0 {
+                    peaks[0] - 1 - rng.below(3) as i64
+                } else {
+                    peaks[t - 1] + rng.below((peaks[t] - peaks[t - 1]) as usize) as i64
+                };
+                let right = if t + 1 == n {
+                    peaks[t] + 1 + rng.below(3) as i64
+                } else {
+                    peaks[t + 1] - rng.below((peaks[t + 1] - peaks[t]) as usize) as i64
+                };
+                let height = if rng.below(4) == 0 {
+                    " height 0.75"
+                } else {
+                    ""
+                };
+                format!(
+                    "  t{t} = tri({}, {}, {}){height}\n",
+                    q(left),
+                    q(peaks[t]),
+                    q(right)
+                )
+            })
+            .collect();
+        for t in (1..terms.len()).rev() {
+            terms.swap(t, rng.below(t + 1));
+        }
+        text += &format!("input x{i} in [-2, 2] {{\n{}}}\n", terms.concat());
+    }
+    let n_outputs = 1 + rng.below(2);
+    for k in 0..n_outputs {
+        text += &format!(
+            "output y{k} in [-1, 1] {{\n  defuzzify = {}\n",
+            ["wtaver", "wtsum"][rng.below(2)]
+        );
+        for z in 0..5 {
+            text += &format!(
+                "  z{z} = {}\n",
+                (z as f64 - 2.0) / 2.0 + rng.below(3) as f64 / 8.0
+            );
+        }
+        text += "}\n";
+    }
+    // The grid, the inputs of each antecedent in one order, the rules in the lexicographic
+    // order of another.
+    let mut reading: Vec<usize> = (0..n_inputs).collect();
+    let mut listing: Vec<usize> = (0..n_inputs).collect();
+    for order in [&mut reading, &mut listing] {
+        for t in (1..order.len()).rev() {
+            order.swap(t, rng.below(t + 1));
+        }
+    }
+    let mut rules = Vec::new();
+    let total: usize = sizes.iter().product();
+    for r in 0..total {
+        let mut terms = vec![0; n_inputs];
+        let mut rest = r;
+        for &i in listing.iter().rev() {
+            terms[i] = rest % sizes[i];
+            rest /= sizes[i];
+        }
+        let antecedent: Vec<String> = reading
+            .iter()
+            .map(|&i| format!("x{i} is t{}", terms[i]))
+            .collect();
+        let consequents: Vec<String> = (0..n_outputs)
+            .map(|k| format!("y{k} is z{}", rng.below(5)))
+            .collect();
+        let weight = ["", "", "", " with 0.5", " with 0.25"][rng.below(5)];
+        rules.push(format!(
+            "  if {} then {}{weight}\n",
+            antecedent.join(" and "),
+            consequents.join(", ")
+        ));
+    }
+    if rng.below(4) == 0 {
+        for t in (1..rules.len()).rev() {
+            rules.swap(t, rng.below(t + 1));
+        }
+    }
+    text + &format!("rules {{\n{}}}\n", rules.concat())
+}
+
+/// Rule tables over partitions, which one point at a time takes through the window of the
+/// rules it can fire (`codegen/window.rs`): 40 random ones (`window_source`), every
+/// language and precision, f64 bit for bit. Most must take the window (the shuffled rule
+/// orders may not).
+#[test]
+fn rule_tables_over_partitions_match_the_engine() {
+    let mut variants = Vec::new();
+    let mut windowed = 0;
+    for seed in 0..40 {
+        let source = window_source(seed);
+        let name = format!("window{seed}.fz");
+        let system =
+            fuzzy_dsl::load_str(&source, &name, &[]).unwrap_or_else(|e| panic!("{e}\n{source}"));
+        let code = generate(&system, &Options::new(Lang::C, Float::F64, &name)).expect("generated");
+        if code.files[1].1.contains("tri_piece(x") {
+            windowed += 1;
+        }
+        variants.push(Loaded { name, system });
+    }
+    assert!(windowed >= 25, "only {windowed} of 40 took the window");
+    let mut failures = Vec::new();
+    for (lang, float, t) in check_every_target(&variants, 2_000, true, &mut failures) {
+        println!(
+            "{lang:?} {float:?} {windowed} of 40 through the window: {} of {} values bit for \
+             bit, largest difference {:e}",
+            t.identical, t.values, t.largest
+        );
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

@@ -120,6 +120,10 @@ impl Syntax for C {
         format!("(({cond}) ? ({a}) : ({b}))")
     }
 
+    fn count_of(&self, cond: &str) -> String {
+        format!("((size_t)({cond}))")
+    }
+
     fn count_to_float(&self, count: &str, float: Float) -> String {
         format!("(({}){count})", self.float_type(float))
     }

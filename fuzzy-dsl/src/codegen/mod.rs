@@ -32,6 +32,7 @@ mod reduce;
 mod rust;
 mod syntax;
 mod walk;
+mod window;
 
 use fuzzy_core::defuzz::SamplePoints;
 use fuzzy_core::it2::Lower;

@@ -119,6 +119,10 @@ impl Syntax for Rust {
         format!("(if {cond} {{ {a} }} else {{ {b} }})")
     }
 
+    fn count_of(&self, cond: &str) -> String {
+        format!("(({cond}) as usize)")
+    }
+
     fn count_to_float(&self, count: &str, float: Float) -> String {
         format!("({count} as {})", self.float_type(float))
     }

@@ -55,6 +55,8 @@ pub(crate) trait Syntax {
     fn while_open(&self, cond: &str) -> String;
     /// `cond ? a : b`, bracketed.
     fn select(&self, cond: &str, a: &str, b: &str) -> String;
+    /// 1 where `cond` holds, else 0, as a count.
+    fn count_of(&self, cond: &str) -> String;
     /// A count as a number.
     fn count_to_float(&self, count: &str, float: Float) -> String;
     /// A call of an elementary function (`exp`, `pow`, `sqrt`, `cos`, `log`, `fabs`).

@@ -8,29 +8,13 @@ impl<'a> Gen<'a> {
     pub(super) fn body_of_eval(&mut self) -> Result<(), CodegenError> {
         let s = self.system;
         self.check_supported()?;
-        let refuse = self.syntax.refuse();
-        // Inputs: admitted as `InputPlan::admit` does. The points it refuses (NaN, or out of
-        // range under `Error`) are the language layout's test before the body, so that a
-        // batch can run the body on every point and overwrite the refused ones after.
-        for (i, input) in s.inputs().iter().enumerate() {
-            let (min, max) = input.range();
-            let (lo, hi) = (self.num(min), self.num(max));
-            let x = format!("x{i}");
-            let value = self.input_ref(i);
-            if input.out_of_range() == OutOfRange::Error {
-                self.refusals
-                    .push(format!("{value} < {lo} || {value} > {hi}"));
-            }
-            self.refusals.push(format!("{value} != {value}"));
-            self.body.var(&x, &value);
-            if input.out_of_range() == OutOfRange::Clamp {
-                self.body.if_(&format!("{x} < {lo}"));
-                self.body.set(&x, &lo);
-                self.body.else_if(&format!("{x} > {hi}"));
-                self.body.set(&x, &hi);
-                self.body.close();
-            }
+        if let Some(window) = self.window() {
+            self.window_body(&window);
+            self.body.text = indented(&self.body.text);
+            return Ok(());
         }
+        let refuse = self.syntax.refuse();
+        self.admit();
         // Grades of the terms some live rule reads (dead terms are gone).
         let live = self.live_rules();
         let mut used: Vec<(usize, usize)> = Vec::new();
@@ -74,20 +58,37 @@ impl<'a> Gen<'a> {
         if self.lang == Lang::C {
             self.body.line("return;");
         }
-        // The body is written at one level of indentation inside `eval`.
-        self.body.text = self
-            .body
-            .text
-            .lines()
-            .map(|l| {
-                if l.is_empty() {
-                    "\n".to_string()
-                } else {
-                    format!("    {l}\n")
-                }
-            })
-            .collect();
+        self.body.text = indented(&self.body.text);
         Ok(())
+    }
+
+    /// The inputs admitted as `InputPlan::admit` does. The points it refuses (NaN, or out
+    /// of range under `Error`) are the language layout's test before the body
+    /// ([`Interface::refusals`], recorded once), so that a batch can run the body on every
+    /// point and overwrite the refused ones after.
+    pub(super) fn admit(&mut self) {
+        let record = self.refusals.is_empty();
+        for (i, input) in self.system.inputs().iter().enumerate() {
+            let (min, max) = input.range();
+            let (lo, hi) = (self.num(min), self.num(max));
+            let x = format!("x{i}");
+            let value = self.input_ref(i);
+            if record {
+                if input.out_of_range() == OutOfRange::Error {
+                    self.refusals
+                        .push(format!("{value} < {lo} || {value} > {hi}"));
+                }
+                self.refusals.push(format!("{value} != {value}"));
+            }
+            self.body.var(&x, &value);
+            if input.out_of_range() == OutOfRange::Clamp {
+                self.body.if_(&format!("{x} < {lo}"));
+                self.body.set(&x, &lo);
+                self.body.else_if(&format!("{x} > {hi}"));
+                self.body.set(&x, &hi);
+                self.body.close();
+            }
+        }
     }
 
     /// Every rule of every block, in the engine's rule order.
@@ -218,4 +219,17 @@ pub(super) fn collect_terms(a: &Antecedent, out: &mut Vec<(usize, usize)>) {
             collect_terms(y, out);
         }
     }
+}
+
+/// A body at one level of indentation inside its function.
+fn indented(text: &str) -> String {
+    text.lines()
+        .map(|l| {
+            if l.is_empty() {
+                "\n".to_string()
+            } else {
+                format!("    {l}\n")
+            }
+        })
+        .collect()
 }

@@ -1,0 +1,432 @@
+//! Rule tables over partitions, one point at a time: where every input's terms are
+//! triangles that partition it (at most two neighbours graded above 0 anywhere) and the
+//! rules are the full grid of their combinations, a point fires at most the 2^n rules of
+//! the window around it. `NAME_eval` grades those two terms per input, found by
+//! comparisons with the peaks, and sums the window's rules in rule order. The other rules'
+//! strengths are 0, which add nothing to sums that start at +0, so the result is the dense
+//! body's bit for bit; the batch keeps the dense body, which vectorizes across points.
+
+use super::*;
+
+/// How a system's rules lie on the grid of its inputs' terms.
+pub(super) struct Window {
+    /// By input: the terms in the order of their peaks.
+    order: Vec<Vec<usize>>,
+    /// The window's cells as offsets per input (0 or 1), in the rule order every window
+    /// shares.
+    cells: Vec<Vec<usize>>,
+    /// By grid position (inputs in order, the last varying fastest): the rule there.
+    rule_at: Vec<usize>,
+}
+
+impl<'a> Gen<'a> {
+    /// The window of a type-1 Takagi-Sugeno system whose rules form a grid over
+    /// partitions, or `None`: one block of `General` activation under the minimum or the
+    /// product; each rule an `and` of one term of every input without hedges, all in the
+    /// same order, with a finite weight of at least 0, concluding a constant of every
+    /// output; outputs weighted averages or sums without grouping; every input's terms
+    /// triangles of increasing finite parameters whose neighbours' supports end at the
+    /// peaks, all in the grid.
+    pub(super) fn window(&self) -> Option<Window> {
+        let s = self.system;
+        if self.two() || s.blocks().len() != 1 || s.inputs().is_empty() || s.inputs().len() > 4 {
+            return None;
+        }
+        let block = &s.blocks()[0];
+        if block.activation != Activation::General
+            || !matches!(block.and, TNorm::Minimum | TNorm::Product)
+        {
+            return None;
+        }
+        let sugeno = s.outputs().iter().all(|o| {
+            o.method().ok() == Some(OutputMethod::Sugeno)
+                && o.aggregation.is_none()
+                && matches!(
+                    o.defuzzifier,
+                    Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum
+                )
+        });
+        if !sugeno {
+            return None;
+        }
+        let order: Vec<Vec<usize>> = s
+            .inputs()
+            .iter()
+            .map(|input| partition(input.terms().iter().map(|t| t.mf.upper()).collect()))
+            .collect::<Option<_>>()?;
+        let sizes: Vec<usize> = order.iter().map(Vec::len).collect();
+        let position: Vec<Vec<usize>> = order
+            .iter()
+            .map(|o| {
+                let mut at = vec![0; o.len()];
+                for (p, &t) in o.iter().enumerate() {
+                    at[t] = p;
+                }
+                at
+            })
+            .collect();
+        let n_cells: usize = sizes.iter().product();
+        if block.rules.len() != n_cells {
+            return None;
+        }
+        let shape = signature(&block.rules[0].antecedent)?;
+        let mut reads = vec![0; sizes.len()];
+        count_reads(&block.rules[0].antecedent, &mut reads);
+        if reads.iter().any(|&n| n != 1) {
+            return None;
+        }
+        let mut rule_at = vec![usize::MAX; n_cells];
+        for (r, rule) in block.rules.iter().enumerate() {
+            let weight_ok = rule.weight.is_finite() && rule.weight >= 0.0;
+            if !weight_ok || signature(&rule.antecedent)? != shape {
+                return None;
+            }
+            let mut terms = vec![usize::MAX; sizes.len()];
+            leaves(&rule.antecedent, &mut terms);
+            let mut cell = 0;
+            for (i, &t) in terms.iter().enumerate() {
+                cell = cell * sizes[i] + position[i][t];
+            }
+            if rule_at[cell] != usize::MAX {
+                return None;
+            }
+            rule_at[cell] = r;
+            for k in 0..s.outputs().len() {
+                let mut links = rule.consequents.iter().filter(|c| c.output.0 == k);
+                let (Some(link), None) = (links.next(), links.next()) else {
+                    return None;
+                };
+                let constant = matches!(
+                    &s.outputs()[k].terms()[link.term.0].set,
+                    OutputSet::Constant(c) if c.lower.is_finite()
+                );
+                if !link.hedges.is_empty() || !constant {
+                    return None;
+                }
+            }
+        }
+        // Every window must visit its cells in one rule order.
+        let offsets: Vec<Vec<usize>> = (0..1usize << sizes.len())
+            .map(|bits| {
+                (0..sizes.len())
+                    .map(|i| (bits >> (sizes.len() - 1 - i)) & 1)
+                    .collect()
+            })
+            .collect();
+        let mut cells: Option<Vec<Vec<usize>>> = None;
+        let mut base = vec![0; sizes.len()];
+        loop {
+            let mut ranked: Vec<(usize, &Vec<usize>)> = offsets
+                .iter()
+                .map(|d| {
+                    let mut cell = 0;
+                    for i in 0..sizes.len() {
+                        cell = cell * sizes[i] + base[i] + d[i];
+                    }
+                    (rule_at[cell], d)
+                })
+                .collect();
+            ranked.sort_unstable();
+            let here: Vec<Vec<usize>> = ranked.into_iter().map(|(_, d)| d.clone()).collect();
+            match &cells {
+                Some(first) if *first != here => return None,
+                Some(_) => {}
+                None => cells = Some(here),
+            }
+            // The next window base, the last input fastest.
+            let mut i = sizes.len();
+            loop {
+                if i == 0 {
+                    return Some(Window {
+                        order,
+                        cells: cells?,
+                        rule_at,
+                    });
+                }
+                i -= 1;
+                base[i] += 1;
+                if base[i] + 1 < sizes[i] {
+                    break;
+                }
+                base[i] = 0;
+            }
+        }
+    }
+
+    /// `NAME_eval`'s body through `window`: admission, the window per input, its rules
+    /// in rule order, the outputs finished as in the dense body.
+    pub(super) fn window_body(&mut self, window: &Window) {
+        let s = self.system;
+        let block = &s.blocks()[0];
+        self.admit();
+        let zero = self.num(0.0);
+        self.body.comment(
+            "The two terms around each input (rule tables over partitions: every other \
+             term is 0 there).",
+        );
+        self.piece_helper();
+        for (i, order) in window.order.iter().enumerate() {
+            let mfs: Vec<&Mf> = order
+                .iter()
+                .map(|&t| s.inputs()[i].terms()[t].mf.upper())
+                .collect();
+            let corners: Vec<[f64; 3]> = mfs
+                .iter()
+                .map(|m| match *m.shape() {
+                    Shape::Triangle { a, b, c } => [a, b, c],
+                    _ => unreachable!("window: triangles"),
+                })
+                .collect();
+            // By term in peak order: the falling line's anchor and span, then the rising
+            // one's, each span the float type's own difference.
+            let mut anchors = Vec::new();
+            let mut spans = Vec::new();
+            for &[a, b, c] in &corners {
+                anchors.extend([c, a]);
+                spans.extend([-self.difference(c, b), self.difference(b, a)]);
+            }
+            let anchor = self.table(&format!("anchor{i}"), &anchors);
+            let span = self.table(&format!("span{i}"), &spans);
+            let heights: Vec<f64> = mfs.iter().map(|m| m.height()).collect();
+            let height = if heights.iter().all(|&h| h == 1.0) {
+                None
+            } else {
+                Some(self.table(&format!("height{i}"), &heights))
+            };
+            // The window starts at the last inner peak at or left of x.
+            let x = format!("x{i}");
+            let mut count = "0".to_string();
+            for &[_, peak, _] in &corners[1..corners.len() - 1] {
+                let step = self.syntax.count_of(&format!("{x} >= {}", self.num(peak)));
+                count = if count == "0" {
+                    step
+                } else {
+                    format!("{count} + {step}")
+                };
+            }
+            let k = format!("k{i}");
+            self.body.count(&k, &count, false);
+            // Its lower term is left of its peak only left of the first peak, its upper term
+            // only left of the last one.
+            let peaks = [corners[0][1], corners[corners.len() - 1][1]];
+            for (side, peak) in peaks.into_iter().enumerate() {
+                let term = if side == 0 {
+                    k.clone()
+                } else {
+                    format!("{k} + 1")
+                };
+                let left = self.syntax.count_of(&format!("{x} < {}", self.num(peak)));
+                let line = format!("line{i}_{side}");
+                self.body
+                    .count(&line, &format!("2 * ({term}) + {left}"), false);
+                let h = match &height {
+                    Some(t) => format!("{t}[{term}]"),
+                    None => self.num(1.0),
+                };
+                self.body.let_(
+                    &format!("g{i}_{side}"),
+                    &format!("tri_piece({x}, {anchor}[{line}], {span}[{line}], {h})"),
+                );
+            }
+        }
+        let sizes: Vec<usize> = window.order.iter().map(Vec::len).collect();
+        let mut cell = String::new();
+        for (i, &size) in sizes.iter().enumerate() {
+            cell = if i == 0 {
+                format!("k{i}")
+            } else {
+                format!("({cell}) * {size} + k{i}")
+            };
+        }
+        self.body.count("cell", &cell, false);
+        // The tables by grid position: weights, and each output's constants.
+        let rules = self.rules();
+        let weights: Vec<f64> = window.rule_at.iter().map(|&r| rules[r].weight).collect();
+        let weight_table = if weights.iter().all(|&w| w == 1.0) {
+            None
+        } else {
+            Some(self.table("weight", &weights))
+        };
+        let mut values = Vec::new();
+        for k in 0..s.outputs().len() {
+            let z: Vec<f64> = window
+                .rule_at
+                .iter()
+                .map(|&r| {
+                    let link = rules[r]
+                        .consequents
+                        .iter()
+                        .find(|c| c.output.0 == k)
+                        .expect("window: every rule concludes every output");
+                    match &s.outputs()[k].terms()[link.term.0].set {
+                        OutputSet::Constant(c) => c.lower,
+                        _ => f64::NAN,
+                    }
+                })
+                .collect();
+            values.push(self.table(&format!("consequent{k}"), &z));
+            self.body.var(&format!("sw{k}"), &zero);
+            self.body.var(&format!("swz{k}"), &zero);
+        }
+        // The cells' positions in the grid, relative to `cell`.
+        let mut strides = vec![1; sizes.len()];
+        for i in (0..sizes.len().saturating_sub(1)).rev() {
+            strides[i] = strides[i + 1] * sizes[i + 1];
+        }
+        let template = block.rules[0].antecedent.clone();
+        for offsets in &window.cells {
+            let at: usize = offsets.iter().zip(&strides).map(|(d, s)| d * s).sum();
+            let here = if at == 0 {
+                "cell".to_string()
+            } else {
+                format!("cell + {at}")
+            };
+            let g = self.window_antecedent(&template, offsets, block.and);
+            let w = self.body.fresh("w");
+            match &weight_table {
+                Some(t) => self.body.let_(&w, &format!("{t}[{here}] * {g}")),
+                None => self.body.let_(&w, &g),
+            }
+            for (k, table) in values.iter().enumerate() {
+                let (sw, swz) = (format!("sw{k}"), format!("swz{k}"));
+                self.body.set(&sw, &format!("{sw} + {w}"));
+                self.body
+                    .set(&swz, &format!("{swz} + {w} * {table}[{here}]"));
+            }
+        }
+        let any_error = s.outputs().iter().any(|o| o.no_fire == NoFire::Error);
+        if any_error {
+            self.body.flag("refused", false);
+        }
+        for k in 0..s.outputs().len() {
+            let y = format!("y{k}");
+            self.body.blank();
+            self.body
+                .comment(&format!("Output '{}'.", s.outputs()[k].name()));
+            let (sw, swz) = (format!("sw{k}"), format!("swz{k}"));
+            let fired = format!("{sw} > {zero}");
+            let value = if s.outputs()[k].defuzzifier == Defuzzifier::WeightedSum {
+                self.syntax
+                    .select(&fired, &swz, &self.syntax.nan(self.float))
+            } else {
+                let nan = self.syntax.nan(self.float);
+                format!("{swz} / {}", self.syntax.select(&fired, &sw, &nan))
+            };
+            self.body.var(&y, &value);
+            self.finish(k, &y);
+        }
+        if any_error {
+            let refuse = self.syntax.refuse();
+            self.body.if_("refused");
+            self.body.line(&refuse);
+            self.body.close();
+        }
+        if self.lang == Lang::C {
+            self.body.line("return;");
+        }
+    }
+
+    /// A rule's antecedent over the window's grades: `g{input}_{offset}`.
+    fn window_antecedent(&mut self, a: &Antecedent, offsets: &[usize], and: TNorm) -> String {
+        match a {
+            Antecedent::Is { input, .. } => format!("g{}_{}", input.0, offsets[input.0]),
+            Antecedent::And(x, y) => {
+                let gx = self.window_antecedent(x, offsets, and);
+                let gy = self.window_antecedent(y, offsets, and);
+                self.tnorm(and, &gx, &gy)
+            }
+            Antecedent::Not(_) | Antecedent::Or(..) => unreachable!("window: an and of terms"),
+        }
+    }
+
+    /// `height * eval_shape(triangle(a, b, c), x)` for a < b < c, finite, from the line of
+    /// x's side of the peak: `(x - a) / (b - a)` on the rising side, and
+    /// `(x - c) / -(c - b)` on the falling one, which is `(c - x) / (c - b)` but for the sign
+    /// of a zero (at x = c; a zero grade adds nothing to the window's sums whatever its
+    /// sign). Its line's anchor and span are read from tables, not selected: a compiler
+    /// moves an operation on selected operands into the select's arms, and does not
+    /// vectorize an operation that could trap there.
+    fn piece_helper(&mut self) {
+        self.helper("tri_piece", |e| {
+            let params = ["x", "anchor", "span", "height"].map(Param::Scalar);
+            let open = e.syntax.helper_open("tri_piece", &params, false, e.float);
+            e.open(&open);
+            let zero = e.num(0.0);
+            e.let_("v", "height * ((x - anchor) / span)");
+            let sel = e.select(&format!("{zero} > v"), &zero, "v");
+            e.ret(&sel);
+            e.close();
+        });
+    }
+
+    /// `a - b` in the generated float type.
+    fn difference(&self, a: f64, b: f64) -> f64 {
+        match self.float {
+            Float::F64 => a - b,
+            Float::F32 => f64::from(a as f32 - b as f32),
+        }
+    }
+}
+
+/// The terms of an input in peak order when they partition it: at least two triangles of
+/// increasing finite parameters and positive height, each one's support ending at its
+/// neighbours' peaks (right end at most the next peak, left end at least the previous).
+fn partition(mfs: Vec<&Mf>) -> Option<Vec<usize>> {
+    let mut corners = Vec::new();
+    for (t, mf) in mfs.iter().enumerate() {
+        let Shape::Triangle { a, b, c } = *mf.shape() else {
+            return None;
+        };
+        let h = mf.height();
+        let ok = a.is_finite() && c.is_finite() && a < b && b < c && h > 0.0 && h <= 1.0;
+        if !ok {
+            return None;
+        }
+        corners.push((b, a, c, t));
+    }
+    if corners.len() < 2 {
+        return None;
+    }
+    corners.sort_by(|p, q| p.0.total_cmp(&q.0));
+    for pair in corners.windows(2) {
+        let ((b0, _, c0, _), (b1, a1, _, _)) = (pair[0], pair[1]);
+        if !(b0 < b1 && c0 <= b1 && a1 >= b0) {
+            return None;
+        }
+    }
+    Some(corners.into_iter().map(|c| c.3).collect())
+}
+
+/// An `and` of terms without hedges, one of every input at most, as the inputs in the
+/// tree's shape (`((0 1) 2)`); `None` for anything else.
+fn signature(a: &Antecedent) -> Option<String> {
+    match a {
+        Antecedent::Is { input, hedges, .. } if hedges.is_empty() => Some(input.0.to_string()),
+        Antecedent::And(x, y) => Some(format!("({} {})", signature(x)?, signature(y)?)),
+        _ => None,
+    }
+}
+
+/// The term of each input an `and` of terms reads.
+fn leaves(a: &Antecedent, terms: &mut [usize]) {
+    match a {
+        Antecedent::Is { input, term, .. } => terms[input.0] = term.0,
+        Antecedent::And(x, y) | Antecedent::Or(x, y) => {
+            leaves(x, terms);
+            leaves(y, terms);
+        }
+        Antecedent::Not(inner) => leaves(inner, terms),
+    }
+}
+
+/// How many leaves of an `and` of terms read each input.
+fn count_reads(a: &Antecedent, reads: &mut [usize]) {
+    match a {
+        Antecedent::Is { input, .. } => reads[input.0] += 1,
+        Antecedent::And(x, y) | Antecedent::Or(x, y) => {
+            count_reads(x, reads);
+            count_reads(y, reads);
+        }
+        Antecedent::Not(inner) => count_reads(inner, reads),
+    }
+}
