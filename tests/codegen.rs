@@ -607,15 +607,23 @@ impl Stream {
 /// between neighbours; some heights below 1; declared out of peak order), the full grid of
 /// rules under the minimum or the product with the inputs in one random order, listed in
 /// a random lexicographic order or (one system in four) shuffled, some weights below 1,
-/// and one or two outputs of constants, weighted average or sum.
+/// and one or two outputs of constants, weighted average or sum. Half the systems are IT2
+/// under Nie-Tan, BMM or LBMM, with some lower functions scaled and some interval
+/// consequents.
 fn window_source(seed: u64) -> String {
     let mut rng = Stream(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
     let q = |v: i64| format!("{}", v as f64 / 4.0);
     let n_inputs = 1 + rng.below(3);
+    let two = rng.below(2) == 0;
     let mut text = format!(
-        "system \"window {seed}\" {{\n  and = {}\n}}\n",
+        "system \"window {seed}\" {{\n  and = {}\n",
         ["prod", "min"][rng.below(2)]
     );
+    if two {
+        let reducer = ["bmm(0.3)", "nt", "lbmm(0.4)"][rng.below(3)];
+        text += &format!("  type = interval2\n  reduction = {reducer}\n");
+    }
+    text += "}\n";
     let mut sizes = Vec::new();
     for i in 0..n_inputs {
         let n = 2 + rng.below(4);
@@ -644,8 +652,13 @@ fn window_source(seed: u64) -> String {
                 } else {
                     ""
                 };
+                let lower = if two && rng.below(3) > 0 {
+                    " lower height 0.5"
+                } else {
+                    ""
+                };
                 format!(
-                    "  t{t} = tri({}, {}, {}){height}\n",
+                    "  t{t} = tri({}, {}, {}){height}{lower}\n",
                     q(left),
                     q(peaks[t]),
                     q(right)
@@ -659,15 +672,17 @@ fn window_source(seed: u64) -> String {
     }
     let n_outputs = 1 + rng.below(2);
     for k in 0..n_outputs {
-        text += &format!(
-            "output y{k} in [-1, 1] {{\n  defuzzify = {}\n",
-            ["wtaver", "wtsum"][rng.below(2)]
-        );
+        text += &format!("output y{k} in [-1, 1] {{\n");
+        if !two {
+            text += &format!("  defuzzify = {}\n", ["wtaver", "wtsum"][rng.below(2)]);
+        }
         for z in 0..5 {
-            text += &format!(
-                "  z{z} = {}\n",
-                (z as f64 - 2.0) / 2.0 + rng.below(3) as f64 / 8.0
-            );
+            let value = (z as f64 - 2.0) / 2.0 + rng.below(3) as f64 / 8.0;
+            if two && rng.below(2) == 0 {
+                text += &format!("  z{z} = [{value}, {}]\n", value + 0.25);
+            } else {
+                text += &format!("  z{z} = {value}\n");
+            }
         }
         text += "}\n";
     }
@@ -713,12 +728,12 @@ fn window_source(seed: u64) -> String {
 
 /// Rule tables over partitions, which one point at a time takes through the window of the
 /// rules it can fire (`codegen/window.rs`): 40 random ones (`window_source`), every
-/// language and precision, f64 bit for bit. Most must take the window (the shuffled rule
-/// orders may not).
+/// language and precision, f64 bit for bit. Most must take the window, IT2 ones too (the
+/// shuffled rule orders may not).
 #[test]
 fn rule_tables_over_partitions_match_the_engine() {
     let mut variants = Vec::new();
-    let mut windowed = 0;
+    let (mut windowed, mut windowed_it2) = (0, 0);
     for seed in 0..40 {
         let source = window_source(seed);
         let name = format!("window{seed}.fz");
@@ -727,15 +742,21 @@ fn rule_tables_over_partitions_match_the_engine() {
         let code = generate(&system, &Options::new(Lang::C, Float::F64, &name)).expect("generated");
         if code.files[1].1.contains("tri_piece(x") {
             windowed += 1;
+            if system.kind() == fuzzy_core::system::SystemType::Interval2 {
+                windowed_it2 += 1;
+            }
         }
         variants.push(Loaded { name, system });
     }
-    assert!(windowed >= 25, "only {windowed} of 40 took the window");
+    assert!(
+        windowed >= 25 && windowed_it2 >= 10,
+        "only {windowed} of 40 took the window, {windowed_it2} of them IT2"
+    );
     let mut failures = Vec::new();
     for (lang, float, t) in check_every_target(&variants, 2_000, true, &mut failures) {
         println!(
-            "{lang:?} {float:?} {windowed} of 40 through the window: {} of {} values bit for \
-             bit, largest difference {:e}",
+            "{lang:?} {float:?} {windowed} of 40 through the window ({windowed_it2} IT2): {} of \
+             {} values bit for bit, largest difference {:e}",
             t.identical, t.values, t.largest
         );
     }

@@ -20,16 +20,17 @@ pub(super) struct Window {
 }
 
 impl<'a> Gen<'a> {
-    /// The window of a type-1 Takagi-Sugeno system whose rules form a grid over
-    /// partitions, or `None`: one block of `General` activation under the minimum or the
-    /// product; each rule an `and` of one term of every input without hedges, all in the
-    /// same order, with a finite weight of at least 0, concluding a constant of every
-    /// output; outputs weighted averages or sums without grouping; every input's terms
-    /// triangles of increasing finite parameters whose neighbours' supports end at the
-    /// peaks, all in the grid.
+    /// The window of a Takagi-Sugeno system whose rules form a grid over partitions, or
+    /// `None`: one block of `General` activation under the minimum or the product; each
+    /// rule an `and` of one term of every input without hedges, all in the same order,
+    /// with a finite weight of at least 0, concluding a constant of every output; outputs
+    /// weighted averages or sums (type-1) or a point type reducer (IT2: Nie-Tan, BMM,
+    /// LBMM), without grouping; every input's terms triangles of increasing finite
+    /// parameters whose neighbours' supports end at the peaks, all in the grid (IT2: lower
+    /// functions the same or scaled without lag).
     pub(super) fn window(&self) -> Option<Window> {
         let s = self.system;
-        if self.two() || s.blocks().len() != 1 || s.inputs().is_empty() || s.inputs().len() > 4 {
+        if s.blocks().len() != 1 || s.inputs().is_empty() || s.inputs().len() > 4 {
             return None;
         }
         let block = &s.blocks()[0];
@@ -41,10 +42,14 @@ impl<'a> Gen<'a> {
         let sugeno = s.outputs().iter().all(|o| {
             o.method().ok() == Some(OutputMethod::Sugeno)
                 && o.aggregation.is_none()
-                && matches!(
-                    o.defuzzifier,
-                    Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum
-                )
+                && if self.two() {
+                    o.reducer.is_point()
+                } else {
+                    matches!(
+                        o.defuzzifier,
+                        Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum
+                    )
+                }
         });
         if !sugeno {
             return None;
@@ -52,7 +57,7 @@ impl<'a> Gen<'a> {
         let order: Vec<Vec<usize>> = s
             .inputs()
             .iter()
-            .map(|input| partition(input.terms().iter().map(|t| t.mf.upper()).collect()))
+            .map(|input| partition(input.terms().iter().map(|t| &t.mf).collect()))
             .collect::<Option<_>>()?;
         let sizes: Vec<usize> = order.iter().map(Vec::len).collect();
         let position: Vec<Vec<usize>> = order
@@ -98,7 +103,7 @@ impl<'a> Gen<'a> {
                 };
                 let constant = matches!(
                     &s.outputs()[k].terms()[link.term.0].set,
-                    OutputSet::Constant(c) if c.lower.is_finite()
+                    OutputSet::Constant(c) if c.lower.is_finite() && c.upper.is_finite()
                 );
                 if !link.hedges.is_empty() || !constant {
                     return None;
@@ -188,10 +193,15 @@ impl<'a> Gen<'a> {
             let anchor = self.table(&format!("anchor{i}"), &anchors);
             let span = self.table(&format!("span{i}"), &spans);
             let heights: Vec<f64> = mfs.iter().map(|m| m.height()).collect();
-            let height = if heights.iter().all(|&h| h == 1.0) {
-                None
+            let height = self.heights(&format!("height{i}"), &heights);
+            let lower = if self.two() {
+                let lowers: Vec<f64> = order
+                    .iter()
+                    .map(|&t| lower_height(&s.inputs()[i].terms()[t].mf).unwrap_or(f64::NAN))
+                    .collect();
+                self.heights(&format!("lower{i}"), &lowers)
             } else {
-                Some(self.table(&format!("height{i}"), &heights))
+                Factors::One(self.num(1.0))
             };
             // The window starts at the last inner peak at or left of x.
             let x = format!("x{i}");
@@ -219,14 +229,23 @@ impl<'a> Gen<'a> {
                 let line = format!("line{i}_{side}");
                 self.body
                     .count(&line, &format!("2 * ({term}) + {left}"), false);
-                let h = match &height {
-                    Some(t) => format!("{t}[{term}]"),
-                    None => self.num(1.0),
-                };
-                self.body.let_(
-                    &format!("g{i}_{side}"),
-                    &format!("tri_piece({x}, {anchor}[{line}], {span}[{line}], {h})"),
-                );
+                let piece =
+                    |h: &str| format!("tri_piece({x}, {anchor}[{line}], {span}[{line}], {h})");
+                let upper = piece(&height.at(&term));
+                if !self.two() {
+                    self.body.let_(&format!("g{i}_{side}"), &upper);
+                    continue;
+                }
+                // IT2: the lower function is the shape at its own height, capped by the upper
+                // grade (neither is NaN: min_num is the plain select).
+                let (lo, hi) = (format!("lo{i}_{side}"), format!("hi{i}_{side}"));
+                self.body.let_(&hi, &upper);
+                let scaled = format!("scaled{i}_{side}");
+                self.body.let_(&scaled, &piece(&lower.at(&term)));
+                let min = self
+                    .syntax
+                    .select(&format!("{scaled} < {hi}"), &scaled, &hi);
+                self.body.let_(&lo, &min);
             }
         }
         let sizes: Vec<usize> = window.order.iter().map(Vec::len).collect();
@@ -242,14 +261,12 @@ impl<'a> Gen<'a> {
         // The tables by grid position: weights, and each output's constants.
         let rules = self.rules();
         let weights: Vec<f64> = window.rule_at.iter().map(|&r| rules[r].weight).collect();
-        let weight_table = if weights.iter().all(|&w| w == 1.0) {
-            None
-        } else {
-            Some(self.table("weight", &weights))
-        };
-        let mut values = Vec::new();
+        let weight = self.heights("weight", &weights);
+        let n_sums = if self.two() { 4 } else { 2 };
+        let mut constants = Vec::new();
+        let mut sums = Vec::new();
         for k in 0..s.outputs().len() {
-            let z: Vec<f64> = window
+            let ends: Vec<(f64, f64)> = window
                 .rule_at
                 .iter()
                 .map(|&r| {
@@ -259,14 +276,25 @@ impl<'a> Gen<'a> {
                         .find(|c| c.output.0 == k)
                         .expect("window: every rule concludes every output");
                     match &s.outputs()[k].terms()[link.term.0].set {
-                        OutputSet::Constant(c) => c.lower,
-                        _ => f64::NAN,
+                        OutputSet::Constant(c) => (c.lower, c.upper),
+                        _ => (f64::NAN, f64::NAN),
                     }
                 })
                 .collect();
-            values.push(self.table(&format!("consequent{k}"), &z));
-            self.body.var(&format!("sw{k}"), &zero);
-            self.body.var(&format!("swz{k}"), &zero);
+            let lower: Vec<f64> = ends.iter().map(|e| e.0).collect();
+            let upper: Vec<f64> = ends.iter().map(|e| e.1).collect();
+            let lower = self.table(&format!("consequent{k}"), &lower);
+            let upper = if self.two() {
+                self.table(&format!("consequent_upper{k}"), &upper)
+            } else {
+                lower.clone()
+            };
+            constants.push((lower, upper));
+            let names: Vec<String> = (0..n_sums).map(|_| self.body.fresh("sum")).collect();
+            for name in &names {
+                self.body.var(name, &zero);
+            }
+            sums.push(names);
         }
         // The cells' positions in the grid, relative to `cell`.
         let mut strides = vec![1; sizes.len()];
@@ -274,6 +302,7 @@ impl<'a> Gen<'a> {
             strides[i] = strides[i + 1] * sizes[i + 1];
         }
         let template = block.rules[0].antecedent.clone();
+        let half = self.num(0.5);
         for offsets in &window.cells {
             let at: usize = offsets.iter().zip(&strides).map(|(d, s)| d * s).sum();
             let here = if at == 0 {
@@ -281,17 +310,41 @@ impl<'a> Gen<'a> {
             } else {
                 format!("cell + {at}")
             };
-            let g = self.window_antecedent(&template, offsets, block.and);
-            let w = self.body.fresh("w");
-            match &weight_table {
-                Some(t) => self.body.let_(&w, &format!("{t}[{here}] * {g}")),
-                None => self.body.let_(&w, &g),
+            // Minimum and product of grades in [0, 1] keep lower <= upper, so the lower
+            // strength needs no ordering (`fire.rs`).
+            let prefixes: &[&str] = if self.two() { &["lo", "hi"] } else { &["g"] };
+            let mut strengths = Vec::new();
+            for prefix in prefixes {
+                let g = self.window_antecedent(&template, offsets, block.and, prefix);
+                let w = self.body.fresh("w");
+                self.body.let_(&w, &weight.times(&here, &g));
+                strengths.push(w);
             }
-            for (k, table) in values.iter().enumerate() {
-                let (sw, swz) = (format!("sw{k}"), format!("swz{k}"));
-                self.body.set(&sw, &format!("{sw} + {w}"));
-                self.body
-                    .set(&swz, &format!("{swz} + {w} * {table}[{here}]"));
+            for (k, (lower, upper)) in constants.iter().enumerate() {
+                let sum = &sums[k];
+                let add = |g: &mut Gen<'_>, i: usize, term: &str| {
+                    g.body.set(&sum[i], &format!("{} + {term}", sum[i]));
+                };
+                if !self.two() {
+                    let w = &strengths[0];
+                    add(self, 0, w);
+                    add(self, 1, &format!("{w} * {lower}[{here}]"));
+                    continue;
+                }
+                let (wl, wh) = (&strengths[0], &strengths[1]);
+                // `cos.rs`'s point sums: (lower c, lower, upper c, upper).
+                let (cl, ch) = if matches!(s.outputs()[k].reducer, TypeReducer::Lbmm { .. }) {
+                    (format!("{lower}[{here}]"), format!("{upper}[{here}]"))
+                } else {
+                    let m = self.body.fresh("mid");
+                    self.body
+                        .let_(&m, &format!("{half} * ({lower}[{here}] + {upper}[{here}])"));
+                    (m.clone(), m)
+                };
+                add(self, 0, &format!("{wl} * {cl}"));
+                add(self, 1, wl);
+                add(self, 2, &format!("{wh} * {ch}"));
+                add(self, 3, wh);
             }
         }
         let any_error = s.outputs().iter().any(|o| o.no_fire == NoFire::Error);
@@ -303,16 +356,22 @@ impl<'a> Gen<'a> {
             self.body.blank();
             self.body
                 .comment(&format!("Output '{}'.", s.outputs()[k].name()));
-            let (sw, swz) = (format!("sw{k}"), format!("swz{k}"));
-            let fired = format!("{sw} > {zero}");
-            let value = if s.outputs()[k].defuzzifier == Defuzzifier::WeightedSum {
-                self.syntax
-                    .select(&fired, &swz, &self.syntax.nan(self.float))
+            let sum = &sums[k];
+            if self.two() {
+                self.body.var(&y, &self.syntax.nan(self.float));
+                self.point_of_sums(s.outputs()[k].reducer, sum, &y);
             } else {
-                let nan = self.syntax.nan(self.float);
-                format!("{swz} / {}", self.syntax.select(&fired, &sw, &nan))
-            };
-            self.body.var(&y, &value);
+                let (sw, swz) = (&sum[0], &sum[1]);
+                let fired = format!("{sw} > {zero}");
+                let value = if s.outputs()[k].defuzzifier == Defuzzifier::WeightedSum {
+                    self.syntax
+                        .select(&fired, swz, &self.syntax.nan(self.float))
+                } else {
+                    let nan = self.syntax.nan(self.float);
+                    format!("{swz} / {}", self.syntax.select(&fired, sw, &nan))
+                };
+                self.body.var(&y, &value);
+            }
             self.finish(k, &y);
         }
         if any_error {
@@ -326,13 +385,28 @@ impl<'a> Gen<'a> {
         }
     }
 
+    /// A table of factors by position, or `None` (no table) when every one is 1.
+    fn heights(&mut self, prefix: &str, values: &[f64]) -> Factors {
+        if values.iter().all(|&v| v == 1.0) {
+            Factors::One(self.num(1.0))
+        } else {
+            Factors::Table(self.table(prefix, values))
+        }
+    }
+
     /// A rule's antecedent over the window's grades: `g{input}_{offset}`.
-    fn window_antecedent(&mut self, a: &Antecedent, offsets: &[usize], and: TNorm) -> String {
+    fn window_antecedent(
+        &mut self,
+        a: &Antecedent,
+        offsets: &[usize],
+        and: TNorm,
+        prefix: &str,
+    ) -> String {
         match a {
-            Antecedent::Is { input, .. } => format!("g{}_{}", input.0, offsets[input.0]),
+            Antecedent::Is { input, .. } => format!("{prefix}{}_{}", input.0, offsets[input.0]),
             Antecedent::And(x, y) => {
-                let gx = self.window_antecedent(x, offsets, and);
-                let gy = self.window_antecedent(y, offsets, and);
+                let gx = self.window_antecedent(x, offsets, and, prefix);
+                let gy = self.window_antecedent(y, offsets, and, prefix);
                 self.tnorm(and, &gx, &gy)
             }
             Antecedent::Not(_) | Antecedent::Or(..) => unreachable!("window: an and of terms"),
@@ -368,15 +442,43 @@ impl<'a> Gen<'a> {
     }
 }
 
+/// Factors by position: all 1 (a literal), or a table.
+enum Factors {
+    One(String),
+    Table(String),
+}
+
+impl Factors {
+    /// The factor at `index`.
+    fn at(&self, index: &str) -> String {
+        match self {
+            Factors::One(one) => one.clone(),
+            Factors::Table(t) => format!("{t}[{index}]"),
+        }
+    }
+
+    /// `factor * g` at `index`, as `Gen::weighted` writes it (nothing for a factor of 1).
+    fn times(&self, index: &str, g: &str) -> String {
+        match self {
+            Factors::One(_) => g.to_string(),
+            Factors::Table(t) => format!("{t}[{index}] * {g}"),
+        }
+    }
+}
+
 /// The terms of an input in peak order when they partition it: at least two triangles of
 /// increasing finite parameters and positive height, each one's support ending at its
 /// neighbours' peaks (right end at most the next peak, left end at least the previous).
-fn partition(mfs: Vec<&Mf>) -> Option<Vec<usize>> {
+fn partition(mfs: Vec<&IntervalMf>) -> Option<Vec<usize>> {
     let mut corners = Vec::new();
-    for (t, mf) in mfs.iter().enumerate() {
+    for (t, interval) in mfs.iter().enumerate() {
+        let mf = interval.upper();
         let Shape::Triangle { a, b, c } = *mf.shape() else {
             return None;
         };
+        if lower_height(interval).is_none() {
+            return None;
+        }
         let h = mf.height();
         let ok = a.is_finite() && c.is_finite() && a < b && b < c && h > 0.0 && h <= 1.0;
         if !ok {
@@ -395,6 +497,21 @@ fn partition(mfs: Vec<&Mf>) -> Option<Vec<usize>> {
         }
     }
     Some(corners.into_iter().map(|c| c.3).collect())
+}
+
+/// The height of a term's lower function over its upper shape: the upper height for the
+/// same function, the scale of a lower function scaled without lag (`IntervalMf::eval`:
+/// its minimum with the upper grade); `None` for the others.
+fn lower_height(mf: &IntervalMf) -> Option<f64> {
+    match mf.lower() {
+        Lower::Same => Some(mf.upper().height()),
+        Lower::Scaled { height, lag, .. }
+            if *lag == [0.0, 0.0] && *height > 0.0 && height.is_finite() =>
+        {
+            Some(*height)
+        }
+        _ => None,
+    }
 }
 
 /// An `and` of terms without hedges, one of every input at most, as the inputs in the
