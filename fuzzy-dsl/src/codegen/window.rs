@@ -1,10 +1,11 @@
-//! Rule tables over partitions, one point at a time: where every input's terms are
-//! triangles that partition it (at most two neighbours graded above 0 anywhere) and the
-//! rules are the full grid of their combinations, a point fires at most the 2^n rules of
-//! the window around it. `NAME_eval` grades those two terms per input, found by
-//! comparisons with the peaks, and sums the window's rules in rule order. The other rules'
-//! strengths are 0, which add nothing to sums that start at +0, so the result is the dense
-//! body's bit for bit; the batch keeps the dense body, which vectorizes across points.
+//! Rule tables over partitions: where every input's terms are triangles that partition it
+//! (at most two neighbours graded above 0 anywhere) and the rules are the full grid of
+//! their combinations, a point fires at most the 2^n rules of the window around it. The
+//! body grades those two terms per input, found by comparisons with the peaks, and sums
+//! the window's rules in rule order. The other rules' strengths are 0, which add nothing
+//! to sums that start at +0, so the outputs are the dense body's bit for bit. The body has
+//! no branch and no loop: the batch's loop vectorizes it across points (tables read by a
+//! computed index become gathers).
 
 use super::*;
 
@@ -158,8 +159,8 @@ impl<'a> Gen<'a> {
         }
     }
 
-    /// `NAME_eval`'s body through `window`: admission, the window per input, its rules
-    /// in rule order, the outputs finished as in the dense body.
+    /// The body through `window`: admission, the window per input, its rules in rule
+    /// order, the outputs finished as in the dense body.
     pub(super) fn window_body(&mut self, window: &Window) {
         let s = self.system;
         let block = &s.blocks()[0];
@@ -351,12 +352,11 @@ impl<'a> Gen<'a> {
         if any_error {
             self.body.flag("refused", false);
         }
-        for k in 0..s.outputs().len() {
+        for (k, sum) in sums.iter().enumerate() {
             let y = format!("y{k}");
             self.body.blank();
             self.body
                 .comment(&format!("Output '{}'.", s.outputs()[k].name()));
-            let sum = &sums[k];
             if self.two() {
                 self.body.var(&y, &self.syntax.nan(self.float));
                 self.point_of_sums(s.outputs()[k].reducer, sum, &y);
@@ -476,9 +476,7 @@ fn partition(mfs: Vec<&IntervalMf>) -> Option<Vec<usize>> {
         let Shape::Triangle { a, b, c } = *mf.shape() else {
             return None;
         };
-        if lower_height(interval).is_none() {
-            return None;
-        }
+        lower_height(interval)?;
         let h = mf.height();
         let ok = a.is_finite() && c.is_finite() && a < b && b < c && h > 0.0 && h <= 1.0;
         if !ok {
