@@ -34,312 +34,129 @@ pub const OUTPUT_MAX: [f64; OUTPUTS] = [1e0_f64];
 const NAN: f64 = f64::NAN;
 
 #[inline]
-fn mf_triangle(x: f64, a: f64, b: f64, c: f64) -> f64 {
-    if x != x {
-        return f64::NAN;
-    }
-    if x < a || x > c {
-        return 0e0_f64;
-    }
-    if x == b {
-        return 1e0_f64;
-    }
-    if x < b {
-        return (if a == (-f64::INFINITY) { 1e0_f64 } else { (x - a) / (b - a) });
-    }
-    return (if c == f64::INFINITY { 1e0_f64 } else { (c - x) / (c - b) });
+fn tri_piece(x: f64, anchor: f64, span: f64, height: f64) -> f64 {
+    let v: f64 = height * ((x - anchor) / span);
+    return (if 0e0_f64 > v { 0e0_f64 } else { v });
 }
 
-#[inline]
-fn min_num(a: f64, b: f64) -> f64 {
-    // f64::min: the number when one is NaN.
-    if a != a {
-        return b;
-    }
-    if b != b {
-        return a;
-    }
-    return (if a < b { a } else { b });
+static ANCHOR0_1: [f64; 10] = [
+    (-5e-1_f64), (-1.5e0_f64), 0e0_f64, (-1e0_f64), 5e-1_f64, (-5e-1_f64),
+    1e0_f64, 0e0_f64, 1.5e0_f64, 5e-1_f64,
+];
+
+static SPAN0_2: [f64; 10] = [
+    (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64,
+    (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64,
+];
+
+static LOWER0_3: [f64; 5] = [
+    7e-1_f64, 7e-1_f64, 3e-1_f64, 7e-1_f64, 7e-1_f64,
+];
+
+static ANCHOR1_4: [f64; 10] = [
+    (-5e-1_f64), (-1.5e0_f64), 0e0_f64, (-1e0_f64), 5e-1_f64, (-5e-1_f64),
+    1e0_f64, 0e0_f64, 1.5e0_f64, 5e-1_f64,
+];
+
+static SPAN1_5: [f64; 10] = [
+    (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64,
+    (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64,
+];
+
+static LOWER1_6: [f64; 5] = [
+    7e-1_f64, 7e-1_f64, 3e-1_f64, 7e-1_f64, 7e-1_f64,
+];
+
+static CONSEQUENT0_7: [f64; 25] = [
+    (-1e0_f64), (-1e0_f64), (-1e0_f64), 5e-1_f64, 0e0_f64, (-1e0_f64),
+    (-1e0_f64), (-5e-1_f64), 0e0_f64, 5e-1_f64, (-1e0_f64), (-5e-1_f64),
+    0e0_f64, 5e-1_f64, 1e0_f64, (-5e-1_f64), 0e0_f64, 5e-1_f64,
+    1e0_f64, 1e0_f64, 0e0_f64, 5e-1_f64, 1e0_f64, 1e0_f64,
+    1e0_f64,
+];
+
+static CONSEQUENT_UPPER0_8: [f64; 25] = [
+    (-1e0_f64), (-1e0_f64), (-1e0_f64), 5e-1_f64, 0e0_f64, (-1e0_f64),
+    (-1e0_f64), (-5e-1_f64), 0e0_f64, 5e-1_f64, (-1e0_f64), (-5e-1_f64),
+    0e0_f64, 5e-1_f64, 1e0_f64, (-5e-1_f64), 0e0_f64, 5e-1_f64,
+    1e0_f64, 1e0_f64, 0e0_f64, 5e-1_f64, 1e0_f64, 1e0_f64,
+    1e0_f64,
+];
+
+/// True where the engine refuses the point (every output NaN).
+fn refused(input: &[f64; INPUTS]) -> bool {
+    (input[0] != input[0]) || (input[1] != input[1])
 }
 
 /// Evaluates one point: `input[i]` is input `i`; output `k` is element `k`.
 #[must_use]
 pub fn eval(input: &[f64; INPUTS]) -> [f64; OUTPUTS] {
+    if refused(input) {
+        return [NAN; OUTPUTS];
+    }
     let mut out: [f64; OUTPUTS] = [0.0; OUTPUTS];
     let mut x0: f64 = input[0];
-    if x0 != x0 {
-        return [NAN; OUTPUTS];
-    }
     let mut x1: f64 = input[1];
-    if x1 != x1 {
-        return [NAN; OUTPUTS];
-    }
-    let unit_0_0: f64 = mf_triangle(x0, (-1.5e0_f64), (-1e0_f64), (-5e-1_f64));
-    let hi_0_0: f64 = unit_0_0;
-    let lo_0_0: f64 = min_num((if unit_0_0 < 0e0_f64 { 0e0_f64 } else { 7e-1_f64 * unit_0_0 }), hi_0_0);
-    let unit_0_1: f64 = mf_triangle(x0, (-1e0_f64), (-5e-1_f64), 0e0_f64);
-    let hi_0_1: f64 = unit_0_1;
-    let lo_0_1: f64 = min_num((if unit_0_1 < 0e0_f64 { 0e0_f64 } else { 7e-1_f64 * unit_0_1 }), hi_0_1);
-    let unit_0_2: f64 = mf_triangle(x0, (-5e-1_f64), 0e0_f64, 5e-1_f64);
-    let hi_0_2: f64 = unit_0_2;
-    let lo_0_2: f64 = min_num((if unit_0_2 < 0e0_f64 { 0e0_f64 } else { 3e-1_f64 * unit_0_2 }), hi_0_2);
-    let unit_0_3: f64 = mf_triangle(x0, 0e0_f64, 5e-1_f64, 1e0_f64);
-    let hi_0_3: f64 = unit_0_3;
-    let lo_0_3: f64 = min_num((if unit_0_3 < 0e0_f64 { 0e0_f64 } else { 7e-1_f64 * unit_0_3 }), hi_0_3);
-    let unit_0_4: f64 = mf_triangle(x0, 5e-1_f64, 1e0_f64, 1.5e0_f64);
-    let hi_0_4: f64 = unit_0_4;
-    let lo_0_4: f64 = min_num((if unit_0_4 < 0e0_f64 { 0e0_f64 } else { 7e-1_f64 * unit_0_4 }), hi_0_4);
-    let unit_1_0: f64 = mf_triangle(x1, (-1.5e0_f64), (-1e0_f64), (-5e-1_f64));
-    let hi_1_0: f64 = unit_1_0;
-    let lo_1_0: f64 = min_num((if unit_1_0 < 0e0_f64 { 0e0_f64 } else { 7e-1_f64 * unit_1_0 }), hi_1_0);
-    let unit_1_1: f64 = mf_triangle(x1, (-1e0_f64), (-5e-1_f64), 0e0_f64);
-    let hi_1_1: f64 = unit_1_1;
-    let lo_1_1: f64 = min_num((if unit_1_1 < 0e0_f64 { 0e0_f64 } else { 7e-1_f64 * unit_1_1 }), hi_1_1);
-    let unit_1_2: f64 = mf_triangle(x1, (-5e-1_f64), 0e0_f64, 5e-1_f64);
-    let hi_1_2: f64 = unit_1_2;
-    let lo_1_2: f64 = min_num((if unit_1_2 < 0e0_f64 { 0e0_f64 } else { 3e-1_f64 * unit_1_2 }), hi_1_2);
-    let unit_1_3: f64 = mf_triangle(x1, 0e0_f64, 5e-1_f64, 1e0_f64);
-    let hi_1_3: f64 = unit_1_3;
-    let lo_1_3: f64 = min_num((if unit_1_3 < 0e0_f64 { 0e0_f64 } else { 7e-1_f64 * unit_1_3 }), hi_1_3);
-    let unit_1_4: f64 = mf_triangle(x1, 5e-1_f64, 1e0_f64, 1.5e0_f64);
-    let hi_1_4: f64 = unit_1_4;
-    let lo_1_4: f64 = min_num((if unit_1_4 < 0e0_f64 { 0e0_f64 } else { 7e-1_f64 * unit_1_4 }), hi_1_4);
-    let gl_0: f64 = (lo_1_0 * lo_0_0);
-    let gh_0: f64 = (hi_1_0 * hi_0_0);
-    let mut wl_0: f64 = gl_0;
-    let mut wh_0: f64 = gh_0;
-    let gl_1: f64 = (lo_1_0 * lo_0_1);
-    let gh_1: f64 = (hi_1_0 * hi_0_1);
-    let mut wl_1: f64 = gl_1;
-    let mut wh_1: f64 = gh_1;
-    let gl_2: f64 = (lo_1_0 * lo_0_2);
-    let gh_2: f64 = (hi_1_0 * hi_0_2);
-    let mut wl_2: f64 = gl_2;
-    let mut wh_2: f64 = gh_2;
-    let gl_3: f64 = (lo_1_0 * lo_0_3);
-    let gh_3: f64 = (hi_1_0 * hi_0_3);
-    let mut wl_3: f64 = gl_3;
-    let mut wh_3: f64 = gh_3;
-    let gl_4: f64 = (lo_1_0 * lo_0_4);
-    let gh_4: f64 = (hi_1_0 * hi_0_4);
-    let mut wl_4: f64 = gl_4;
-    let mut wh_4: f64 = gh_4;
-    let gl_5: f64 = (lo_1_1 * lo_0_0);
-    let gh_5: f64 = (hi_1_1 * hi_0_0);
-    let mut wl_5: f64 = gl_5;
-    let mut wh_5: f64 = gh_5;
-    let gl_6: f64 = (lo_1_1 * lo_0_1);
-    let gh_6: f64 = (hi_1_1 * hi_0_1);
-    let mut wl_6: f64 = gl_6;
-    let mut wh_6: f64 = gh_6;
-    let gl_7: f64 = (lo_1_1 * lo_0_2);
-    let gh_7: f64 = (hi_1_1 * hi_0_2);
-    let mut wl_7: f64 = gl_7;
-    let mut wh_7: f64 = gh_7;
-    let gl_8: f64 = (lo_1_1 * lo_0_3);
-    let gh_8: f64 = (hi_1_1 * hi_0_3);
-    let mut wl_8: f64 = gl_8;
-    let mut wh_8: f64 = gh_8;
-    let gl_9: f64 = (lo_1_1 * lo_0_4);
-    let gh_9: f64 = (hi_1_1 * hi_0_4);
-    let mut wl_9: f64 = gl_9;
-    let mut wh_9: f64 = gh_9;
-    let gl_10: f64 = (lo_1_2 * lo_0_0);
-    let gh_10: f64 = (hi_1_2 * hi_0_0);
-    let mut wl_10: f64 = gl_10;
-    let mut wh_10: f64 = gh_10;
-    let gl_11: f64 = (lo_1_2 * lo_0_1);
-    let gh_11: f64 = (hi_1_2 * hi_0_1);
-    let mut wl_11: f64 = gl_11;
-    let mut wh_11: f64 = gh_11;
-    let gl_12: f64 = (lo_1_2 * lo_0_2);
-    let gh_12: f64 = (hi_1_2 * hi_0_2);
-    let mut wl_12: f64 = gl_12;
-    let mut wh_12: f64 = gh_12;
-    let gl_13: f64 = (lo_1_2 * lo_0_3);
-    let gh_13: f64 = (hi_1_2 * hi_0_3);
-    let mut wl_13: f64 = gl_13;
-    let mut wh_13: f64 = gh_13;
-    let gl_14: f64 = (lo_1_2 * lo_0_4);
-    let gh_14: f64 = (hi_1_2 * hi_0_4);
-    let mut wl_14: f64 = gl_14;
-    let mut wh_14: f64 = gh_14;
-    let gl_15: f64 = (lo_1_3 * lo_0_0);
-    let gh_15: f64 = (hi_1_3 * hi_0_0);
-    let mut wl_15: f64 = gl_15;
-    let mut wh_15: f64 = gh_15;
-    let gl_16: f64 = (lo_1_3 * lo_0_1);
-    let gh_16: f64 = (hi_1_3 * hi_0_1);
-    let mut wl_16: f64 = gl_16;
-    let mut wh_16: f64 = gh_16;
-    let gl_17: f64 = (lo_1_3 * lo_0_2);
-    let gh_17: f64 = (hi_1_3 * hi_0_2);
-    let mut wl_17: f64 = gl_17;
-    let mut wh_17: f64 = gh_17;
-    let gl_18: f64 = (lo_1_3 * lo_0_3);
-    let gh_18: f64 = (hi_1_3 * hi_0_3);
-    let mut wl_18: f64 = gl_18;
-    let mut wh_18: f64 = gh_18;
-    let gl_19: f64 = (lo_1_3 * lo_0_4);
-    let gh_19: f64 = (hi_1_3 * hi_0_4);
-    let mut wl_19: f64 = gl_19;
-    let mut wh_19: f64 = gh_19;
-    let gl_20: f64 = (lo_1_4 * lo_0_0);
-    let gh_20: f64 = (hi_1_4 * hi_0_0);
-    let mut wl_20: f64 = gl_20;
-    let mut wh_20: f64 = gh_20;
-    let gl_21: f64 = (lo_1_4 * lo_0_1);
-    let gh_21: f64 = (hi_1_4 * hi_0_1);
-    let mut wl_21: f64 = gl_21;
-    let mut wh_21: f64 = gh_21;
-    let gl_22: f64 = (lo_1_4 * lo_0_2);
-    let gh_22: f64 = (hi_1_4 * hi_0_2);
-    let mut wl_22: f64 = gl_22;
-    let mut wh_22: f64 = gh_22;
-    let gl_23: f64 = (lo_1_4 * lo_0_3);
-    let gh_23: f64 = (hi_1_4 * hi_0_3);
-    let mut wl_23: f64 = gl_23;
-    let mut wh_23: f64 = gh_23;
-    let gl_24: f64 = (lo_1_4 * lo_0_4);
-    let gh_24: f64 = (hi_1_4 * hi_0_4);
-    let mut wl_24: f64 = gl_24;
-    let mut wh_24: f64 = gh_24;
-
-    // Output 'U'.
-    let mut y0: f64 = f64::NAN;
+    // The two terms around each input (rule tables over partitions: every other term is 0 there).
+    let k0: usize = ((x0 >= (-5e-1_f64)) as usize) + ((x0 >= 0e0_f64) as usize) + ((x0 >= 5e-1_f64) as usize);
+    let line0_0: usize = 2 * (k0) + ((x0 < (-1e0_f64)) as usize);
+    let hi0_0: f64 = tri_piece(x0, ANCHOR0_1[line0_0], SPAN0_2[line0_0], 1e0_f64);
+    let scaled0_0: f64 = tri_piece(x0, ANCHOR0_1[line0_0], SPAN0_2[line0_0], LOWER0_3[k0]);
+    let lo0_0: f64 = (if scaled0_0 < hi0_0 { scaled0_0 } else { hi0_0 });
+    let line0_1: usize = 2 * (k0 + 1) + ((x0 < 1e0_f64) as usize);
+    let hi0_1: f64 = tri_piece(x0, ANCHOR0_1[line0_1], SPAN0_2[line0_1], 1e0_f64);
+    let scaled0_1: f64 = tri_piece(x0, ANCHOR0_1[line0_1], SPAN0_2[line0_1], LOWER0_3[k0 + 1]);
+    let lo0_1: f64 = (if scaled0_1 < hi0_1 { scaled0_1 } else { hi0_1 });
+    let k1: usize = ((x1 >= (-5e-1_f64)) as usize) + ((x1 >= 0e0_f64) as usize) + ((x1 >= 5e-1_f64) as usize);
+    let line1_0: usize = 2 * (k1) + ((x1 < (-1e0_f64)) as usize);
+    let hi1_0: f64 = tri_piece(x1, ANCHOR1_4[line1_0], SPAN1_5[line1_0], 1e0_f64);
+    let scaled1_0: f64 = tri_piece(x1, ANCHOR1_4[line1_0], SPAN1_5[line1_0], LOWER1_6[k1]);
+    let lo1_0: f64 = (if scaled1_0 < hi1_0 { scaled1_0 } else { hi1_0 });
+    let line1_1: usize = 2 * (k1 + 1) + ((x1 < 1e0_f64) as usize);
+    let hi1_1: f64 = tri_piece(x1, ANCHOR1_4[line1_1], SPAN1_5[line1_1], 1e0_f64);
+    let scaled1_1: f64 = tri_piece(x1, ANCHOR1_4[line1_1], SPAN1_5[line1_1], LOWER1_6[k1 + 1]);
+    let lo1_1: f64 = (if scaled1_1 < hi1_1 { scaled1_1 } else { hi1_1 });
+    let cell: usize = (k0) * 5 + k1;
     let mut sum1: f64 = 0e0_f64;
     let mut sum2: f64 = 0e0_f64;
     let mut sum3: f64 = 0e0_f64;
     let mut sum4: f64 = 0e0_f64;
-    let mid5: f64 = 5e-1_f64 * ((-1e0_f64) + (-1e0_f64));
-    sum1 = sum1 + wl_0 * mid5;
-    sum2 = sum2 + wl_0;
-    sum3 = sum3 + wh_0 * mid5;
-    sum4 = sum4 + wh_0;
-    let mid6: f64 = 5e-1_f64 * ((-1e0_f64) + (-1e0_f64));
-    sum1 = sum1 + wl_1 * mid6;
-    sum2 = sum2 + wl_1;
-    sum3 = sum3 + wh_1 * mid6;
-    sum4 = sum4 + wh_1;
-    let mid7: f64 = 5e-1_f64 * ((-1e0_f64) + (-1e0_f64));
-    sum1 = sum1 + wl_2 * mid7;
-    sum2 = sum2 + wl_2;
-    sum3 = sum3 + wh_2 * mid7;
-    sum4 = sum4 + wh_2;
-    let mid8: f64 = 5e-1_f64 * ((-5e-1_f64) + (-5e-1_f64));
-    sum1 = sum1 + wl_3 * mid8;
-    sum2 = sum2 + wl_3;
-    sum3 = sum3 + wh_3 * mid8;
-    sum4 = sum4 + wh_3;
-    let mid9: f64 = 5e-1_f64 * (0e0_f64 + 0e0_f64);
-    sum1 = sum1 + wl_4 * mid9;
-    sum2 = sum2 + wl_4;
-    sum3 = sum3 + wh_4 * mid9;
-    sum4 = sum4 + wh_4;
-    let mid10: f64 = 5e-1_f64 * ((-1e0_f64) + (-1e0_f64));
-    sum1 = sum1 + wl_5 * mid10;
-    sum2 = sum2 + wl_5;
-    sum3 = sum3 + wh_5 * mid10;
-    sum4 = sum4 + wh_5;
-    let mid11: f64 = 5e-1_f64 * ((-1e0_f64) + (-1e0_f64));
-    sum1 = sum1 + wl_6 * mid11;
-    sum2 = sum2 + wl_6;
-    sum3 = sum3 + wh_6 * mid11;
-    sum4 = sum4 + wh_6;
-    let mid12: f64 = 5e-1_f64 * ((-5e-1_f64) + (-5e-1_f64));
-    sum1 = sum1 + wl_7 * mid12;
-    sum2 = sum2 + wl_7;
-    sum3 = sum3 + wh_7 * mid12;
-    sum4 = sum4 + wh_7;
-    let mid13: f64 = 5e-1_f64 * (0e0_f64 + 0e0_f64);
-    sum1 = sum1 + wl_8 * mid13;
-    sum2 = sum2 + wl_8;
-    sum3 = sum3 + wh_8 * mid13;
-    sum4 = sum4 + wh_8;
-    let mid14: f64 = 5e-1_f64 * (5e-1_f64 + 5e-1_f64);
-    sum1 = sum1 + wl_9 * mid14;
-    sum2 = sum2 + wl_9;
-    sum3 = sum3 + wh_9 * mid14;
-    sum4 = sum4 + wh_9;
-    let mid15: f64 = 5e-1_f64 * ((-1e0_f64) + (-1e0_f64));
-    sum1 = sum1 + wl_10 * mid15;
-    sum2 = sum2 + wl_10;
-    sum3 = sum3 + wh_10 * mid15;
-    sum4 = sum4 + wh_10;
-    let mid16: f64 = 5e-1_f64 * ((-5e-1_f64) + (-5e-1_f64));
-    sum1 = sum1 + wl_11 * mid16;
-    sum2 = sum2 + wl_11;
-    sum3 = sum3 + wh_11 * mid16;
-    sum4 = sum4 + wh_11;
-    let mid17: f64 = 5e-1_f64 * (0e0_f64 + 0e0_f64);
-    sum1 = sum1 + wl_12 * mid17;
-    sum2 = sum2 + wl_12;
-    sum3 = sum3 + wh_12 * mid17;
-    sum4 = sum4 + wh_12;
-    let mid18: f64 = 5e-1_f64 * (5e-1_f64 + 5e-1_f64);
-    sum1 = sum1 + wl_13 * mid18;
-    sum2 = sum2 + wl_13;
-    sum3 = sum3 + wh_13 * mid18;
-    sum4 = sum4 + wh_13;
-    let mid19: f64 = 5e-1_f64 * (1e0_f64 + 1e0_f64);
-    sum1 = sum1 + wl_14 * mid19;
-    sum2 = sum2 + wl_14;
-    sum3 = sum3 + wh_14 * mid19;
-    sum4 = sum4 + wh_14;
-    let mid20: f64 = 5e-1_f64 * (5e-1_f64 + 5e-1_f64);
-    sum1 = sum1 + wl_15 * mid20;
-    sum2 = sum2 + wl_15;
-    sum3 = sum3 + wh_15 * mid20;
-    sum4 = sum4 + wh_15;
-    let mid21: f64 = 5e-1_f64 * (0e0_f64 + 0e0_f64);
-    sum1 = sum1 + wl_16 * mid21;
-    sum2 = sum2 + wl_16;
-    sum3 = sum3 + wh_16 * mid21;
-    sum4 = sum4 + wh_16;
-    let mid22: f64 = 5e-1_f64 * (5e-1_f64 + 5e-1_f64);
-    sum1 = sum1 + wl_17 * mid22;
-    sum2 = sum2 + wl_17;
-    sum3 = sum3 + wh_17 * mid22;
-    sum4 = sum4 + wh_17;
-    let mid23: f64 = 5e-1_f64 * (1e0_f64 + 1e0_f64);
-    sum1 = sum1 + wl_18 * mid23;
-    sum2 = sum2 + wl_18;
-    sum3 = sum3 + wh_18 * mid23;
-    sum4 = sum4 + wh_18;
-    let mid24: f64 = 5e-1_f64 * (1e0_f64 + 1e0_f64);
-    sum1 = sum1 + wl_19 * mid24;
-    sum2 = sum2 + wl_19;
-    sum3 = sum3 + wh_19 * mid24;
-    sum4 = sum4 + wh_19;
-    let mid25: f64 = 5e-1_f64 * (0e0_f64 + 0e0_f64);
-    sum1 = sum1 + wl_20 * mid25;
-    sum2 = sum2 + wl_20;
-    sum3 = sum3 + wh_20 * mid25;
-    sum4 = sum4 + wh_20;
-    let mid26: f64 = 5e-1_f64 * (5e-1_f64 + 5e-1_f64);
-    sum1 = sum1 + wl_21 * mid26;
-    sum2 = sum2 + wl_21;
-    sum3 = sum3 + wh_21 * mid26;
-    sum4 = sum4 + wh_21;
-    let mid27: f64 = 5e-1_f64 * (1e0_f64 + 1e0_f64);
-    sum1 = sum1 + wl_22 * mid27;
-    sum2 = sum2 + wl_22;
-    sum3 = sum3 + wh_22 * mid27;
-    sum4 = sum4 + wh_22;
-    let mid28: f64 = 5e-1_f64 * (1e0_f64 + 1e0_f64);
-    sum1 = sum1 + wl_23 * mid28;
-    sum2 = sum2 + wl_23;
-    sum3 = sum3 + wh_23 * mid28;
-    sum4 = sum4 + wh_23;
-    let mid29: f64 = 5e-1_f64 * (1e0_f64 + 1e0_f64);
-    sum1 = sum1 + wl_24 * mid29;
-    sum2 = sum2 + wl_24;
-    sum3 = sum3 + wh_24 * mid29;
-    sum4 = sum4 + wh_24;
-    if sum4 > 0e0_f64 && sum2 == sum2 {
-        let upper30: f64 = sum3 / sum4;
-        y0 = 3e-1_f64 * (if sum2 > 0e0_f64 { sum1 / sum2 } else { upper30 }) + 7e-1_f64 * upper30;
-    }
+    let w5: f64 = (lo1_0 * lo0_0);
+    let w6: f64 = (hi1_0 * hi0_0);
+    let mid7: f64 = 5e-1_f64 * (CONSEQUENT0_7[cell] + CONSEQUENT_UPPER0_8[cell]);
+    sum1 = sum1 + w5 * mid7;
+    sum2 = sum2 + w5;
+    sum3 = sum3 + w6 * mid7;
+    sum4 = sum4 + w6;
+    let w8: f64 = (lo1_0 * lo0_1);
+    let w9: f64 = (hi1_0 * hi0_1);
+    let mid10: f64 = 5e-1_f64 * (CONSEQUENT0_7[cell + 5] + CONSEQUENT_UPPER0_8[cell + 5]);
+    sum1 = sum1 + w8 * mid10;
+    sum2 = sum2 + w8;
+    sum3 = sum3 + w9 * mid10;
+    sum4 = sum4 + w9;
+    let w11: f64 = (lo1_1 * lo0_0);
+    let w12: f64 = (hi1_1 * hi0_0);
+    let mid13: f64 = 5e-1_f64 * (CONSEQUENT0_7[cell + 1] + CONSEQUENT_UPPER0_8[cell + 1]);
+    sum1 = sum1 + w11 * mid13;
+    sum2 = sum2 + w11;
+    sum3 = sum3 + w12 * mid13;
+    sum4 = sum4 + w12;
+    let w14: f64 = (lo1_1 * lo0_1);
+    let w15: f64 = (hi1_1 * hi0_1);
+    let mid16: f64 = 5e-1_f64 * (CONSEQUENT0_7[cell + 6] + CONSEQUENT_UPPER0_8[cell + 6]);
+    sum1 = sum1 + w14 * mid16;
+    sum2 = sum2 + w14;
+    sum3 = sum3 + w15 * mid16;
+    sum4 = sum4 + w15;
+
+    // Output 'U'.
+    let mut y0: f64 = f64::NAN;
+    let upper17: f64 = sum3 / (if sum4 > 0e0_f64 && sum2 == sum2 { sum4 } else { f64::NAN });
+    let num19: f64 = (if sum2 > 0e0_f64 { sum1 } else { sum3 });
+    let den20: f64 = (if sum2 > 0e0_f64 { sum2 } else { (if sum4 > 0e0_f64 && sum2 == sum2 { sum4 } else { f64::NAN }) });
+    let lower18: f64 = num19 / den20;
+    y0 = 3e-1_f64 * lower18 + 7e-1_f64 * upper17;
     out[0] = y0;
     out
 }

@@ -34,32 +34,11 @@ pub const OUTPUT_MAX: [f64; OUTPUTS] = [1e0_f64];
 const NAN: f64 = f64::NAN;
 
 #[inline]
-fn mf_triangle(x: f64, a: f64, b: f64, c: f64) -> f64 {
-    if x != x {
-        return f64::NAN;
-    }
-    if x < a || x > c {
-        return 0e0_f64;
-    }
-    if x == b {
-        return 1e0_f64;
-    }
-    if x < b {
-        return (if a == (-f64::INFINITY) { 1e0_f64 } else { (x - a) / (b - a) });
-    }
-    return (if c == f64::INFINITY { 1e0_f64 } else { (c - x) / (c - b) });
-}
-
-#[inline]
-fn min_num(a: f64, b: f64) -> f64 {
-    // f64::min: the number when one is NaN.
-    if a != a {
-        return b;
-    }
-    if b != b {
-        return a;
-    }
-    return (if a < b { a } else { b });
+fn mf_triangle_lines(x: f64, p0: f64, p1: f64, p2: f64, height: f64) -> f64 {
+    let rise: f64 = height * ((x - p0) / (p1 - p0));
+    let fall: f64 = height * ((p2 - x) / (p2 - p1));
+    let top: f64 = (if rise < fall { rise } else { fall });
+    return (if 0e0_f64 > top { 0e0_f64 } else { top });
 }
 
 #[inline]
@@ -253,48 +232,50 @@ static LC0_1: [f64; 25] = [
     1e0_f64,
 ];
 
+/// True where the engine refuses the point (every output NaN).
+fn refused(input: &[f64; INPUTS]) -> bool {
+    (input[0] != input[0]) || (input[1] != input[1])
+}
+
 /// Evaluates one point: `input[i]` is input `i`; output `k` is element `k`.
 #[must_use]
 pub fn eval(input: &[f64; INPUTS]) -> [f64; OUTPUTS] {
+    if refused(input) {
+        return [NAN; OUTPUTS];
+    }
     let mut out: [f64; OUTPUTS] = [0.0; OUTPUTS];
     let mut x0: f64 = input[0];
-    if x0 != x0 {
-        return [NAN; OUTPUTS];
-    }
     let mut x1: f64 = input[1];
-    if x1 != x1 {
-        return [NAN; OUTPUTS];
-    }
-    let unit_0_0: f64 = mf_triangle(x0, (-1.5e0_f64), (-1e0_f64), (-5e-1_f64));
-    let hi_0_0: f64 = unit_0_0;
-    let lo_0_0: f64 = min_num((if unit_0_0 < 0e0_f64 { 0e0_f64 } else { 7e-1_f64 * unit_0_0 }), hi_0_0);
-    let unit_0_1: f64 = mf_triangle(x0, (-1e0_f64), (-5e-1_f64), 0e0_f64);
-    let hi_0_1: f64 = unit_0_1;
-    let lo_0_1: f64 = min_num((if unit_0_1 < 0e0_f64 { 0e0_f64 } else { 7e-1_f64 * unit_0_1 }), hi_0_1);
-    let unit_0_2: f64 = mf_triangle(x0, (-5e-1_f64), 0e0_f64, 5e-1_f64);
-    let hi_0_2: f64 = unit_0_2;
-    let lo_0_2: f64 = min_num((if unit_0_2 < 0e0_f64 { 0e0_f64 } else { 3e-1_f64 * unit_0_2 }), hi_0_2);
-    let unit_0_3: f64 = mf_triangle(x0, 0e0_f64, 5e-1_f64, 1e0_f64);
-    let hi_0_3: f64 = unit_0_3;
-    let lo_0_3: f64 = min_num((if unit_0_3 < 0e0_f64 { 0e0_f64 } else { 7e-1_f64 * unit_0_3 }), hi_0_3);
-    let unit_0_4: f64 = mf_triangle(x0, 5e-1_f64, 1e0_f64, 1.5e0_f64);
-    let hi_0_4: f64 = unit_0_4;
-    let lo_0_4: f64 = min_num((if unit_0_4 < 0e0_f64 { 0e0_f64 } else { 7e-1_f64 * unit_0_4 }), hi_0_4);
-    let unit_1_0: f64 = mf_triangle(x1, (-1.5e0_f64), (-1e0_f64), (-5e-1_f64));
-    let hi_1_0: f64 = unit_1_0;
-    let lo_1_0: f64 = min_num((if unit_1_0 < 0e0_f64 { 0e0_f64 } else { 7e-1_f64 * unit_1_0 }), hi_1_0);
-    let unit_1_1: f64 = mf_triangle(x1, (-1e0_f64), (-5e-1_f64), 0e0_f64);
-    let hi_1_1: f64 = unit_1_1;
-    let lo_1_1: f64 = min_num((if unit_1_1 < 0e0_f64 { 0e0_f64 } else { 7e-1_f64 * unit_1_1 }), hi_1_1);
-    let unit_1_2: f64 = mf_triangle(x1, (-5e-1_f64), 0e0_f64, 5e-1_f64);
-    let hi_1_2: f64 = unit_1_2;
-    let lo_1_2: f64 = min_num((if unit_1_2 < 0e0_f64 { 0e0_f64 } else { 3e-1_f64 * unit_1_2 }), hi_1_2);
-    let unit_1_3: f64 = mf_triangle(x1, 0e0_f64, 5e-1_f64, 1e0_f64);
-    let hi_1_3: f64 = unit_1_3;
-    let lo_1_3: f64 = min_num((if unit_1_3 < 0e0_f64 { 0e0_f64 } else { 7e-1_f64 * unit_1_3 }), hi_1_3);
-    let unit_1_4: f64 = mf_triangle(x1, 5e-1_f64, 1e0_f64, 1.5e0_f64);
-    let hi_1_4: f64 = unit_1_4;
-    let lo_1_4: f64 = min_num((if unit_1_4 < 0e0_f64 { 0e0_f64 } else { 7e-1_f64 * unit_1_4 }), hi_1_4);
+    let hi_0_0: f64 = mf_triangle_lines(x0, (-1.5e0_f64), (-1e0_f64), (-5e-1_f64), 1e0_f64);
+    let scaled_0_0: f64 = mf_triangle_lines(x0, (-1.5e0_f64), (-1e0_f64), (-5e-1_f64), 7e-1_f64);
+    let lo_0_0: f64 = (if scaled_0_0 < hi_0_0 { scaled_0_0 } else { hi_0_0 });
+    let hi_0_1: f64 = mf_triangle_lines(x0, (-1e0_f64), (-5e-1_f64), 0e0_f64, 1e0_f64);
+    let scaled_0_1: f64 = mf_triangle_lines(x0, (-1e0_f64), (-5e-1_f64), 0e0_f64, 7e-1_f64);
+    let lo_0_1: f64 = (if scaled_0_1 < hi_0_1 { scaled_0_1 } else { hi_0_1 });
+    let hi_0_2: f64 = mf_triangle_lines(x0, (-5e-1_f64), 0e0_f64, 5e-1_f64, 1e0_f64);
+    let scaled_0_2: f64 = mf_triangle_lines(x0, (-5e-1_f64), 0e0_f64, 5e-1_f64, 3e-1_f64);
+    let lo_0_2: f64 = (if scaled_0_2 < hi_0_2 { scaled_0_2 } else { hi_0_2 });
+    let hi_0_3: f64 = mf_triangle_lines(x0, 0e0_f64, 5e-1_f64, 1e0_f64, 1e0_f64);
+    let scaled_0_3: f64 = mf_triangle_lines(x0, 0e0_f64, 5e-1_f64, 1e0_f64, 7e-1_f64);
+    let lo_0_3: f64 = (if scaled_0_3 < hi_0_3 { scaled_0_3 } else { hi_0_3 });
+    let hi_0_4: f64 = mf_triangle_lines(x0, 5e-1_f64, 1e0_f64, 1.5e0_f64, 1e0_f64);
+    let scaled_0_4: f64 = mf_triangle_lines(x0, 5e-1_f64, 1e0_f64, 1.5e0_f64, 7e-1_f64);
+    let lo_0_4: f64 = (if scaled_0_4 < hi_0_4 { scaled_0_4 } else { hi_0_4 });
+    let hi_1_0: f64 = mf_triangle_lines(x1, (-1.5e0_f64), (-1e0_f64), (-5e-1_f64), 1e0_f64);
+    let scaled_1_0: f64 = mf_triangle_lines(x1, (-1.5e0_f64), (-1e0_f64), (-5e-1_f64), 7e-1_f64);
+    let lo_1_0: f64 = (if scaled_1_0 < hi_1_0 { scaled_1_0 } else { hi_1_0 });
+    let hi_1_1: f64 = mf_triangle_lines(x1, (-1e0_f64), (-5e-1_f64), 0e0_f64, 1e0_f64);
+    let scaled_1_1: f64 = mf_triangle_lines(x1, (-1e0_f64), (-5e-1_f64), 0e0_f64, 7e-1_f64);
+    let lo_1_1: f64 = (if scaled_1_1 < hi_1_1 { scaled_1_1 } else { hi_1_1 });
+    let hi_1_2: f64 = mf_triangle_lines(x1, (-5e-1_f64), 0e0_f64, 5e-1_f64, 1e0_f64);
+    let scaled_1_2: f64 = mf_triangle_lines(x1, (-5e-1_f64), 0e0_f64, 5e-1_f64, 3e-1_f64);
+    let lo_1_2: f64 = (if scaled_1_2 < hi_1_2 { scaled_1_2 } else { hi_1_2 });
+    let hi_1_3: f64 = mf_triangle_lines(x1, 0e0_f64, 5e-1_f64, 1e0_f64, 1e0_f64);
+    let scaled_1_3: f64 = mf_triangle_lines(x1, 0e0_f64, 5e-1_f64, 1e0_f64, 7e-1_f64);
+    let lo_1_3: f64 = (if scaled_1_3 < hi_1_3 { scaled_1_3 } else { hi_1_3 });
+    let hi_1_4: f64 = mf_triangle_lines(x1, 5e-1_f64, 1e0_f64, 1.5e0_f64, 1e0_f64);
+    let scaled_1_4: f64 = mf_triangle_lines(x1, 5e-1_f64, 1e0_f64, 1.5e0_f64, 7e-1_f64);
+    let lo_1_4: f64 = (if scaled_1_4 < hi_1_4 { scaled_1_4 } else { hi_1_4 });
     let gl_0: f64 = (lo_1_0 * lo_0_0);
     let gh_0: f64 = (hi_1_0 * hi_0_0);
     let mut wl_0: f64 = gl_0;

@@ -34,177 +34,82 @@ pub const OUTPUT_MAX: [f64; OUTPUTS] = [1e0_f64];
 const NAN: f64 = f64::NAN;
 
 #[inline]
-fn mf_triangle(x: f64, a: f64, b: f64, c: f64) -> f64 {
-    if x != x {
-        return f64::NAN;
-    }
-    if x < a || x > c {
-        return 0e0_f64;
-    }
-    if x == b {
-        return 1e0_f64;
-    }
-    if x < b {
-        return (if a == (-f64::INFINITY) { 1e0_f64 } else { (x - a) / (b - a) });
-    }
-    return (if c == f64::INFINITY { 1e0_f64 } else { (c - x) / (c - b) });
+fn tri_piece(x: f64, anchor: f64, span: f64, height: f64) -> f64 {
+    let v: f64 = height * ((x - anchor) / span);
+    return (if 0e0_f64 > v { 0e0_f64 } else { v });
+}
+
+static ANCHOR0_1: [f64; 10] = [
+    (-5e-1_f64), (-1.5e0_f64), 0e0_f64, (-1e0_f64), 5e-1_f64, (-5e-1_f64),
+    1e0_f64, 0e0_f64, 1.5e0_f64, 5e-1_f64,
+];
+
+static SPAN0_2: [f64; 10] = [
+    (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64,
+    (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64,
+];
+
+static ANCHOR1_3: [f64; 10] = [
+    (-5e-1_f64), (-1.5e0_f64), 0e0_f64, (-1e0_f64), 5e-1_f64, (-5e-1_f64),
+    1e0_f64, 0e0_f64, 1.5e0_f64, 5e-1_f64,
+];
+
+static SPAN1_4: [f64; 10] = [
+    (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64,
+    (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64,
+];
+
+static CONSEQUENT0_5: [f64; 25] = [
+    (-1e0_f64), (-1e0_f64), (-1e0_f64), 5e-1_f64, 0e0_f64, (-1e0_f64),
+    (-1e0_f64), (-5e-1_f64), 0e0_f64, 5e-1_f64, (-1e0_f64), (-5e-1_f64),
+    0e0_f64, 5e-1_f64, 1e0_f64, (-5e-1_f64), 0e0_f64, 5e-1_f64,
+    1e0_f64, 1e0_f64, 0e0_f64, 5e-1_f64, 1e0_f64, 1e0_f64,
+    1e0_f64,
+];
+
+/// True where the engine refuses the point (every output NaN).
+fn refused(input: &[f64; INPUTS]) -> bool {
+    (input[0] != input[0]) || (input[1] != input[1])
 }
 
 /// Evaluates one point: `input[i]` is input `i`; output `k` is element `k`.
 #[must_use]
 pub fn eval(input: &[f64; INPUTS]) -> [f64; OUTPUTS] {
+    if refused(input) {
+        return [NAN; OUTPUTS];
+    }
     let mut out: [f64; OUTPUTS] = [0.0; OUTPUTS];
     let mut x0: f64 = input[0];
-    if x0 != x0 {
-        return [NAN; OUTPUTS];
-    }
     let mut x1: f64 = input[1];
-    if x1 != x1 {
-        return [NAN; OUTPUTS];
-    }
-    let mu_0_0: f64 = mf_triangle(x0, (-1.5e0_f64), (-1e0_f64), (-5e-1_f64));
-    let mu_0_1: f64 = mf_triangle(x0, (-1e0_f64), (-5e-1_f64), 0e0_f64);
-    let mu_0_2: f64 = mf_triangle(x0, (-5e-1_f64), 0e0_f64, 5e-1_f64);
-    let mu_0_3: f64 = mf_triangle(x0, 0e0_f64, 5e-1_f64, 1e0_f64);
-    let mu_0_4: f64 = mf_triangle(x0, 5e-1_f64, 1e0_f64, 1.5e0_f64);
-    let mu_1_0: f64 = mf_triangle(x1, (-1.5e0_f64), (-1e0_f64), (-5e-1_f64));
-    let mu_1_1: f64 = mf_triangle(x1, (-1e0_f64), (-5e-1_f64), 0e0_f64);
-    let mu_1_2: f64 = mf_triangle(x1, (-5e-1_f64), 0e0_f64, 5e-1_f64);
-    let mu_1_3: f64 = mf_triangle(x1, 0e0_f64, 5e-1_f64, 1e0_f64);
-    let mu_1_4: f64 = mf_triangle(x1, 5e-1_f64, 1e0_f64, 1.5e0_f64);
-    let mut w_0: f64 = (mu_1_0 * mu_0_0);
-    let mut w_1: f64 = (mu_1_0 * mu_0_1);
-    let mut w_2: f64 = (mu_1_0 * mu_0_2);
-    let mut w_3: f64 = (mu_1_0 * mu_0_3);
-    let mut w_4: f64 = (mu_1_0 * mu_0_4);
-    let mut w_5: f64 = (mu_1_1 * mu_0_0);
-    let mut w_6: f64 = (mu_1_1 * mu_0_1);
-    let mut w_7: f64 = (mu_1_1 * mu_0_2);
-    let mut w_8: f64 = (mu_1_1 * mu_0_3);
-    let mut w_9: f64 = (mu_1_1 * mu_0_4);
-    let mut w_10: f64 = (mu_1_2 * mu_0_0);
-    let mut w_11: f64 = (mu_1_2 * mu_0_1);
-    let mut w_12: f64 = (mu_1_2 * mu_0_2);
-    let mut w_13: f64 = (mu_1_2 * mu_0_3);
-    let mut w_14: f64 = (mu_1_2 * mu_0_4);
-    let mut w_15: f64 = (mu_1_3 * mu_0_0);
-    let mut w_16: f64 = (mu_1_3 * mu_0_1);
-    let mut w_17: f64 = (mu_1_3 * mu_0_2);
-    let mut w_18: f64 = (mu_1_3 * mu_0_3);
-    let mut w_19: f64 = (mu_1_3 * mu_0_4);
-    let mut w_20: f64 = (mu_1_4 * mu_0_0);
-    let mut w_21: f64 = (mu_1_4 * mu_0_1);
-    let mut w_22: f64 = (mu_1_4 * mu_0_2);
-    let mut w_23: f64 = (mu_1_4 * mu_0_3);
-    let mut w_24: f64 = (mu_1_4 * mu_0_4);
+    // The two terms around each input (rule tables over partitions: every other term is 0 there).
+    let k0: usize = ((x0 >= (-5e-1_f64)) as usize) + ((x0 >= 0e0_f64) as usize) + ((x0 >= 5e-1_f64) as usize);
+    let line0_0: usize = 2 * (k0) + ((x0 < (-1e0_f64)) as usize);
+    let g0_0: f64 = tri_piece(x0, ANCHOR0_1[line0_0], SPAN0_2[line0_0], 1e0_f64);
+    let line0_1: usize = 2 * (k0 + 1) + ((x0 < 1e0_f64) as usize);
+    let g0_1: f64 = tri_piece(x0, ANCHOR0_1[line0_1], SPAN0_2[line0_1], 1e0_f64);
+    let k1: usize = ((x1 >= (-5e-1_f64)) as usize) + ((x1 >= 0e0_f64) as usize) + ((x1 >= 5e-1_f64) as usize);
+    let line1_0: usize = 2 * (k1) + ((x1 < (-1e0_f64)) as usize);
+    let g1_0: f64 = tri_piece(x1, ANCHOR1_3[line1_0], SPAN1_4[line1_0], 1e0_f64);
+    let line1_1: usize = 2 * (k1 + 1) + ((x1 < 1e0_f64) as usize);
+    let g1_1: f64 = tri_piece(x1, ANCHOR1_3[line1_1], SPAN1_4[line1_1], 1e0_f64);
+    let cell: usize = (k0) * 5 + k1;
+    let mut sum1: f64 = 0e0_f64;
+    let mut sum2: f64 = 0e0_f64;
+    let w3: f64 = (g1_0 * g0_0);
+    sum1 = sum1 + w3;
+    sum2 = sum2 + w3 * CONSEQUENT0_5[cell];
+    let w4: f64 = (g1_0 * g0_1);
+    sum1 = sum1 + w4;
+    sum2 = sum2 + w4 * CONSEQUENT0_5[cell + 5];
+    let w5: f64 = (g1_1 * g0_0);
+    sum1 = sum1 + w5;
+    sum2 = sum2 + w5 * CONSEQUENT0_5[cell + 1];
+    let w6: f64 = (g1_1 * g0_1);
+    sum1 = sum1 + w6;
+    sum2 = sum2 + w6 * CONSEQUENT0_5[cell + 6];
 
     // Output 'U'.
-    let mut y0: f64 = f64::NAN;
-    let mut sw0: f64 = 0e0_f64;
-    let mut swz0: f64 = 0e0_f64;
-    if w_0 > 0e0_f64 {
-        sw0 = sw0 + w_0;
-        swz0 = swz0 + w_0 * (-1e0_f64);
-    }
-    if w_1 > 0e0_f64 {
-        sw0 = sw0 + w_1;
-        swz0 = swz0 + w_1 * (-1e0_f64);
-    }
-    if w_2 > 0e0_f64 {
-        sw0 = sw0 + w_2;
-        swz0 = swz0 + w_2 * (-1e0_f64);
-    }
-    if w_3 > 0e0_f64 {
-        sw0 = sw0 + w_3;
-        swz0 = swz0 + w_3 * (-5e-1_f64);
-    }
-    if w_4 > 0e0_f64 {
-        sw0 = sw0 + w_4;
-        swz0 = swz0 + w_4 * 0e0_f64;
-    }
-    if w_5 > 0e0_f64 {
-        sw0 = sw0 + w_5;
-        swz0 = swz0 + w_5 * (-1e0_f64);
-    }
-    if w_6 > 0e0_f64 {
-        sw0 = sw0 + w_6;
-        swz0 = swz0 + w_6 * (-1e0_f64);
-    }
-    if w_7 > 0e0_f64 {
-        sw0 = sw0 + w_7;
-        swz0 = swz0 + w_7 * (-5e-1_f64);
-    }
-    if w_8 > 0e0_f64 {
-        sw0 = sw0 + w_8;
-        swz0 = swz0 + w_8 * 0e0_f64;
-    }
-    if w_9 > 0e0_f64 {
-        sw0 = sw0 + w_9;
-        swz0 = swz0 + w_9 * 5e-1_f64;
-    }
-    if w_10 > 0e0_f64 {
-        sw0 = sw0 + w_10;
-        swz0 = swz0 + w_10 * (-1e0_f64);
-    }
-    if w_11 > 0e0_f64 {
-        sw0 = sw0 + w_11;
-        swz0 = swz0 + w_11 * (-5e-1_f64);
-    }
-    if w_12 > 0e0_f64 {
-        sw0 = sw0 + w_12;
-        swz0 = swz0 + w_12 * 0e0_f64;
-    }
-    if w_13 > 0e0_f64 {
-        sw0 = sw0 + w_13;
-        swz0 = swz0 + w_13 * 5e-1_f64;
-    }
-    if w_14 > 0e0_f64 {
-        sw0 = sw0 + w_14;
-        swz0 = swz0 + w_14 * 1e0_f64;
-    }
-    if w_15 > 0e0_f64 {
-        sw0 = sw0 + w_15;
-        swz0 = swz0 + w_15 * 5e-1_f64;
-    }
-    if w_16 > 0e0_f64 {
-        sw0 = sw0 + w_16;
-        swz0 = swz0 + w_16 * 0e0_f64;
-    }
-    if w_17 > 0e0_f64 {
-        sw0 = sw0 + w_17;
-        swz0 = swz0 + w_17 * 5e-1_f64;
-    }
-    if w_18 > 0e0_f64 {
-        sw0 = sw0 + w_18;
-        swz0 = swz0 + w_18 * 1e0_f64;
-    }
-    if w_19 > 0e0_f64 {
-        sw0 = sw0 + w_19;
-        swz0 = swz0 + w_19 * 1e0_f64;
-    }
-    if w_20 > 0e0_f64 {
-        sw0 = sw0 + w_20;
-        swz0 = swz0 + w_20 * 0e0_f64;
-    }
-    if w_21 > 0e0_f64 {
-        sw0 = sw0 + w_21;
-        swz0 = swz0 + w_21 * 5e-1_f64;
-    }
-    if w_22 > 0e0_f64 {
-        sw0 = sw0 + w_22;
-        swz0 = swz0 + w_22 * 1e0_f64;
-    }
-    if w_23 > 0e0_f64 {
-        sw0 = sw0 + w_23;
-        swz0 = swz0 + w_23 * 1e0_f64;
-    }
-    if w_24 > 0e0_f64 {
-        sw0 = sw0 + w_24;
-        swz0 = swz0 + w_24 * 1e0_f64;
-    }
-    if sw0 > 0e0_f64 {
-        y0 = swz0 / sw0;
-    }
+    let mut y0: f64 = sum2 / (if sum1 > 0e0_f64 { sum1 } else { f64::NAN });
     out[0] = y0;
     out
 }
