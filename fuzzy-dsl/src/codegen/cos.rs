@@ -109,7 +109,7 @@ impl<'a> Gen<'a> {
                     self.body.set(&sums[3], &format!("{} + {wh}", sums[3]));
                 }
             }
-            self.point_of_sums(reducer, &sums, y);
+            self.point_of_sums(reducer, &sums, y, false);
             return Ok(());
         }
         let constants: Option<Vec<(f64, f64)>> = if grouped.is_some() {
@@ -201,7 +201,7 @@ impl<'a> Gen<'a> {
                     .set(&sums[2], &format!("{} + {w_hi}[i] * m", sums[2]));
                 self.body.set(&sums[3], &format!("{} + {w_hi}[i]", sums[3]));
                 self.body.close();
-                self.point_of_sums(reducer, &sums, y);
+                self.point_of_sums(reducer, &sums, y, false);
             }
             TypeReducer::Lbmm { .. } => {
                 let sums: Vec<String> = (0..4).map(|_| self.body.fresh("sum")).collect();
@@ -216,7 +216,7 @@ impl<'a> Gen<'a> {
                     .set(&sums[2], &format!("{} + {w_hi}[i] * {c_hi}[i]", sums[2]));
                 self.body.set(&sums[3], &format!("{} + {w_hi}[i]", sums[3]));
                 self.body.close();
-                self.point_of_sums(reducer, &sums, y);
+                self.point_of_sums(reducer, &sums, y, false);
             }
             _ => {
                 // Input-dependent consequents: an insertion sort per call (the engine's

@@ -5,8 +5,16 @@ use super::*;
 
 impl<'a> Gen<'a> {
     /// The point reducers from their sums `(sum lo c, sum lo, sum hi c, sum hi)`
-    /// (`nie_tan_of`, `bmm_of`).
-    pub(super) fn point_of_sums(&mut self, reducer: TypeReducer, sums: &[String], y: &str) {
+    /// (`nie_tan_of`, `bmm_of`). `finite`: the sums are never NaN (finite constant
+    /// consequents, strengths never NaN), so that the lower end's mean is NaN exactly where
+    /// its sum is not positive.
+    pub(super) fn point_of_sums(
+        &mut self,
+        reducer: TypeReducer,
+        sums: &[String],
+        y: &str,
+        finite: bool,
+    ) {
         let (zero, nan) = (self.num(0.0), self.syntax.nan(self.float));
         let (lo_c, lo_sum, hi_c, hi_sum) = (&sums[0], &sums[1], &sums[2], &sums[3]);
         match reducer {
@@ -28,6 +36,24 @@ impl<'a> Gen<'a> {
                     &nan,
                 );
                 self.body.let_(&upper, &format!("{hi_c} / {hi_den}"));
+                if finite {
+                    // The lower end's mean, or the upper end's where that is NaN: the lower
+                    // sums are read outside any select, so a compiler does not move them
+                    // into one (where it would not vectorize them).
+                    let lower = self.body.fresh("lower");
+                    let lo_den = self
+                        .syntax
+                        .select(&format!("{lo_sum} > {zero}"), lo_sum, &nan);
+                    self.body.let_(&lower, &format!("{lo_c} / {lo_den}"));
+                    let pick = self
+                        .syntax
+                        .select(&format!("{lower} == {lower}"), &lower, &upper);
+                    self.body.set(
+                        y,
+                        &format!("{} * {pick} + {} * {upper}", self.num(m), self.num(n)),
+                    );
+                    return;
+                }
                 // The lower end's mean where its sum is positive, else the upper end's: one
                 // division of selected operands.
                 let lower = self.body.fresh("lower");
@@ -116,7 +142,7 @@ impl<'a> Gen<'a> {
             self.body.set(&sums[0], &format!("{half} * {}", sums[0]));
             self.body.set(&sums[2], &format!("{half} * {}", sums[2]));
         }
-        self.point_of_sums(reducer, &sums, y);
+        self.point_of_sums(reducer, &sums, y, false);
     }
 
     pub(super) fn sort_helper(&mut self) {

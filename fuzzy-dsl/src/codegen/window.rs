@@ -359,7 +359,7 @@ impl<'a> Gen<'a> {
                 .comment(&format!("Output '{}'.", s.outputs()[k].name()));
             if self.two() {
                 self.body.var(&y, &self.syntax.nan(self.float));
-                self.point_of_sums(s.outputs()[k].reducer, sum, &y);
+                self.point_of_sums(s.outputs()[k].reducer, sum, &y, true);
             } else {
                 let (sw, swz) = (&sum[0], &sum[1]);
                 let fired = format!("{sw} > {zero}");

@@ -153,10 +153,8 @@ pub fn eval(input: &[f64; INPUTS]) -> [f64; OUTPUTS] {
     // Output 'U'.
     let mut y0: f64 = f64::NAN;
     let upper17: f64 = sum3 / (if sum4 > 0e0_f64 && sum2 == sum2 { sum4 } else { f64::NAN });
-    let num19: f64 = (if sum2 > 0e0_f64 { sum1 } else { sum3 });
-    let den20: f64 = (if sum2 > 0e0_f64 { sum2 } else { (if sum4 > 0e0_f64 && sum2 == sum2 { sum4 } else { f64::NAN }) });
-    let lower18: f64 = num19 / den20;
-    y0 = 3e-1_f64 * lower18 + 7e-1_f64 * upper17;
+    let lower18: f64 = sum1 / (if sum2 > 0e0_f64 { sum2 } else { f64::NAN });
+    y0 = 3e-1_f64 * (if lower18 == lower18 { lower18 } else { upper17 }) + 7e-1_f64 * upper17;
     out[0] = y0;
     out
 }
