@@ -603,8 +603,9 @@ impl Stream {
 }
 
 /// A random rule table over partitions, as `.fz` text: 1 to 3 inputs on [-2, 2] of 2 to 5
-/// triangles each (corners on the quarters, which the checked points' grid meets; gaps
-/// between neighbours; some heights below 1; declared out of peak order), the full grid of
+/// triangles each (corners on the quarters, which the checked points' grid meets; uniform
+/// partitions and others with gaps between neighbours; some heights below 1; declared out
+/// of peak order), the full grid of
 /// rules under the minimum or the product with the inputs in one random order, listed in
 /// a random lexicographic order or (one system in four) shuffled, some weights below 1,
 /// and one or two outputs of constants, weighted average or sum. Half the systems are IT2
@@ -629,20 +630,32 @@ fn window_source(seed: u64) -> String {
         let n = 2 + rng.below(4);
         sizes.push(n);
         // Peaks in quarters of [-2, 2], strictly increasing.
+        // One input in three is a uniform partition (one step, each term's support from
+        // one neighbour's peak to the other's), the others are not.
+        let uniform = rng.below(3) == 0;
+        let step = 1 + rng.below(3) as i64;
         let mut peaks: Vec<i64> = Vec::new();
         let mut at = -8 + rng.below(3) as i64;
         for _ in 0..n {
             peaks.push(at);
-            at += 1 + rng.below(4) as i64;
+            at += if uniform {
+                step
+            } else {
+                1 + rng.below(4) as i64
+            };
         }
         let mut terms: Vec<String> = (0..n)
             .map(|t| {
-                let left = if t == 0 {
+                let left = if uniform {
+                    peaks[t] - step
+                } else if t == 0 {
                     peaks[0] - 1 - rng.below(3) as i64
                 } else {
                     peaks[t - 1] + rng.below((peaks[t] - peaks[t - 1]) as usize) as i64
                 };
-                let right = if t + 1 == n {
+                let right = if uniform {
+                    peaks[t] + step
+                } else if t + 1 == n {
                     peaks[t] + 1 + rng.below(3) as i64
                 } else {
                     peaks[t + 1] - rng.below((peaks[t + 1] - peaks[t]) as usize) as i64

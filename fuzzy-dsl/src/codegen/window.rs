@@ -170,7 +170,6 @@ impl<'a> Gen<'a> {
             "The two terms around each input (rule tables over partitions: every other \
              term is 0 there).",
         );
-        self.piece_helper();
         for (i, order) in window.order.iter().enumerate() {
             let mfs: Vec<&Mf> = order
                 .iter()
@@ -192,7 +191,17 @@ impl<'a> Gen<'a> {
                 spans.extend([-self.difference(c, b), self.difference(b, a)]);
             }
             let anchor = self.table(&format!("anchor{i}"), &anchors);
-            let span = self.table(&format!("span{i}"), &spans);
+            // Terms of one width (a uniform partition) divide by it, a constant (which a
+            // compiler makes a product where it is a power of two), and negate on the
+            // falling side; others read the span.
+            let width = spans[1];
+            let uniform = spans.iter().all(|&v| v.abs() == width);
+            self.piece_helper(uniform);
+            let span = if uniform {
+                Span::Uniform(self.num(width))
+            } else {
+                Span::Table(self.table(&format!("span{i}"), &spans))
+            };
             let heights: Vec<f64> = mfs.iter().map(|m| m.height()).collect();
             let height = self.heights(&format!("height{i}"), &heights);
             let lower = if self.two() {
@@ -226,12 +235,18 @@ impl<'a> Gen<'a> {
                 } else {
                     format!("{k} + 1")
                 };
-                let left = self.syntax.count_of(&format!("{x} < {}", self.num(peak)));
+                let left = format!("left{i}_{side}");
+                let test = self.syntax.count_of(&format!("{x} < {}", self.num(peak)));
+                self.body.count(&left, &test, false);
                 let line = format!("line{i}_{side}");
                 self.body
                     .count(&line, &format!("2 * ({term}) + {left}"), false);
-                let piece =
-                    |h: &str| format!("tri_piece({x}, {anchor}[{line}], {span}[{line}], {h})");
+                let piece = |h: &str| match &span {
+                    Span::Uniform(w) => {
+                        format!("tri_piece_uniform({x}, {anchor}[{line}], {left}, {w}, {h})")
+                    }
+                    Span::Table(t) => format!("tri_piece({x}, {anchor}[{line}], {t}[{line}], {h})"),
+                };
                 let upper = piece(&height.at(&term));
                 if !self.two() {
                     self.body.let_(&format!("g{i}_{side}"), &upper);
@@ -420,13 +435,42 @@ impl<'a> Gen<'a> {
     /// sign). Its line's anchor and span are read from tables, not selected: a compiler
     /// moves an operation on selected operands into the select's arms, and does not
     /// vectorize an operation that could trap there.
-    fn piece_helper(&mut self) {
+    fn piece_helper(&mut self, uniform: bool) {
+        if uniform {
+            self.uniform_piece_helper();
+            return;
+        }
         self.helper("tri_piece", |e| {
             let params = ["x", "anchor", "span", "height"].map(Param::Scalar);
             let open = e.syntax.helper_open("tri_piece", &params, false, e.float);
             e.open(&open);
             let zero = e.num(0.0);
             e.let_("v", "height * ((x - anchor) / span)");
+            let sel = e.select(&format!("{zero} > v"), &zero, "v");
+            e.ret(&sel);
+            e.close();
+        });
+    }
+
+    /// `tri_piece` for lines of one width: `-(height * ((x - c) / width))` on the falling
+    /// side, the same value as dividing by `-width` (signs are symmetric in IEEE arithmetic).
+    fn uniform_piece_helper(&mut self) {
+        self.helper("tri_piece_uniform", |e| {
+            let params = [
+                Param::Scalar("x"),
+                Param::Scalar("anchor"),
+                Param::Count("left"),
+                Param::Scalar("width"),
+                Param::Scalar("height"),
+            ];
+            let open = e
+                .syntax
+                .helper_open("tri_piece_uniform", &params, false, e.float);
+            e.open(&open);
+            let zero = e.num(0.0);
+            e.let_("q", "height * ((x - anchor) / width)");
+            let v = e.select("left != 0", "q", "-q");
+            e.let_("v", &v);
             let sel = e.select(&format!("{zero} > v"), &zero, "v");
             e.ret(&sel);
             e.close();
@@ -440,6 +484,12 @@ impl<'a> Gen<'a> {
             Float::F32 => f64::from(a as f32 - b as f32),
         }
     }
+}
+
+/// The spans of an input's lines: one width, or a table by line.
+enum Span {
+    Uniform(String),
+    Table(String),
 }
 
 /// Factors by position: all 1 (a literal), or a table.

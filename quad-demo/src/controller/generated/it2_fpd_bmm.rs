@@ -34,8 +34,9 @@ pub const OUTPUT_MAX: [f64; OUTPUTS] = [1e0_f64];
 const NAN: f64 = f64::NAN;
 
 #[inline]
-fn tri_piece(x: f64, anchor: f64, span: f64, height: f64) -> f64 {
-    let v: f64 = height * ((x - anchor) / span);
+fn tri_piece_uniform(x: f64, anchor: f64, left: usize, width: f64, height: f64) -> f64 {
+    let q: f64 = height * ((x - anchor) / width);
+    let v: f64 = (if left != 0 { q } else { -q });
     return (if 0e0_f64 > v { 0e0_f64 } else { v });
 }
 
@@ -44,30 +45,20 @@ static ANCHOR0_1: [f64; 10] = [
     1e0_f64, 0e0_f64, 1.5e0_f64, 5e-1_f64,
 ];
 
-static SPAN0_2: [f64; 10] = [
-    (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64,
-    (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64,
-];
-
-static LOWER0_3: [f64; 5] = [
+static LOWER0_2: [f64; 5] = [
     7e-1_f64, 7e-1_f64, 3e-1_f64, 7e-1_f64, 7e-1_f64,
 ];
 
-static ANCHOR1_4: [f64; 10] = [
+static ANCHOR1_3: [f64; 10] = [
     (-5e-1_f64), (-1.5e0_f64), 0e0_f64, (-1e0_f64), 5e-1_f64, (-5e-1_f64),
     1e0_f64, 0e0_f64, 1.5e0_f64, 5e-1_f64,
 ];
 
-static SPAN1_5: [f64; 10] = [
-    (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64,
-    (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64,
-];
-
-static LOWER1_6: [f64; 5] = [
+static LOWER1_4: [f64; 5] = [
     7e-1_f64, 7e-1_f64, 3e-1_f64, 7e-1_f64, 7e-1_f64,
 ];
 
-static CONSEQUENT0_7: [f64; 25] = [
+static CONSEQUENT0_5: [f64; 25] = [
     (-1e0_f64), (-1e0_f64), (-1e0_f64), 5e-1_f64, 0e0_f64, (-1e0_f64),
     (-1e0_f64), (-5e-1_f64), 0e0_f64, 5e-1_f64, (-1e0_f64), (-5e-1_f64),
     0e0_f64, 5e-1_f64, 1e0_f64, (-5e-1_f64), 0e0_f64, 5e-1_f64,
@@ -75,7 +66,7 @@ static CONSEQUENT0_7: [f64; 25] = [
     1e0_f64,
 ];
 
-static CONSEQUENT_UPPER0_8: [f64; 25] = [
+static CONSEQUENT_UPPER0_6: [f64; 25] = [
     (-1e0_f64), (-1e0_f64), (-1e0_f64), 5e-1_f64, 0e0_f64, (-1e0_f64),
     (-1e0_f64), (-5e-1_f64), 0e0_f64, 5e-1_f64, (-1e0_f64), (-5e-1_f64),
     0e0_f64, 5e-1_f64, 1e0_f64, (-5e-1_f64), 0e0_f64, 5e-1_f64,
@@ -99,22 +90,26 @@ pub fn eval(input: &[f64; INPUTS]) -> [f64; OUTPUTS] {
     let mut x1: f64 = input[1];
     // The two terms around each input (rule tables over partitions: every other term is 0 there).
     let k0: usize = ((x0 >= (-5e-1_f64)) as usize) + ((x0 >= 0e0_f64) as usize) + ((x0 >= 5e-1_f64) as usize);
-    let line0_0: usize = 2 * (k0) + ((x0 < (-1e0_f64)) as usize);
-    let hi0_0: f64 = tri_piece(x0, ANCHOR0_1[line0_0], SPAN0_2[line0_0], 1e0_f64);
-    let scaled0_0: f64 = tri_piece(x0, ANCHOR0_1[line0_0], SPAN0_2[line0_0], LOWER0_3[k0]);
+    let left0_0: usize = ((x0 < (-1e0_f64)) as usize);
+    let line0_0: usize = 2 * (k0) + left0_0;
+    let hi0_0: f64 = tri_piece_uniform(x0, ANCHOR0_1[line0_0], left0_0, 5e-1_f64, 1e0_f64);
+    let scaled0_0: f64 = tri_piece_uniform(x0, ANCHOR0_1[line0_0], left0_0, 5e-1_f64, LOWER0_2[k0]);
     let lo0_0: f64 = (if scaled0_0 < hi0_0 { scaled0_0 } else { hi0_0 });
-    let line0_1: usize = 2 * (k0 + 1) + ((x0 < 1e0_f64) as usize);
-    let hi0_1: f64 = tri_piece(x0, ANCHOR0_1[line0_1], SPAN0_2[line0_1], 1e0_f64);
-    let scaled0_1: f64 = tri_piece(x0, ANCHOR0_1[line0_1], SPAN0_2[line0_1], LOWER0_3[k0 + 1]);
+    let left0_1: usize = ((x0 < 1e0_f64) as usize);
+    let line0_1: usize = 2 * (k0 + 1) + left0_1;
+    let hi0_1: f64 = tri_piece_uniform(x0, ANCHOR0_1[line0_1], left0_1, 5e-1_f64, 1e0_f64);
+    let scaled0_1: f64 = tri_piece_uniform(x0, ANCHOR0_1[line0_1], left0_1, 5e-1_f64, LOWER0_2[k0 + 1]);
     let lo0_1: f64 = (if scaled0_1 < hi0_1 { scaled0_1 } else { hi0_1 });
     let k1: usize = ((x1 >= (-5e-1_f64)) as usize) + ((x1 >= 0e0_f64) as usize) + ((x1 >= 5e-1_f64) as usize);
-    let line1_0: usize = 2 * (k1) + ((x1 < (-1e0_f64)) as usize);
-    let hi1_0: f64 = tri_piece(x1, ANCHOR1_4[line1_0], SPAN1_5[line1_0], 1e0_f64);
-    let scaled1_0: f64 = tri_piece(x1, ANCHOR1_4[line1_0], SPAN1_5[line1_0], LOWER1_6[k1]);
+    let left1_0: usize = ((x1 < (-1e0_f64)) as usize);
+    let line1_0: usize = 2 * (k1) + left1_0;
+    let hi1_0: f64 = tri_piece_uniform(x1, ANCHOR1_3[line1_0], left1_0, 5e-1_f64, 1e0_f64);
+    let scaled1_0: f64 = tri_piece_uniform(x1, ANCHOR1_3[line1_0], left1_0, 5e-1_f64, LOWER1_4[k1]);
     let lo1_0: f64 = (if scaled1_0 < hi1_0 { scaled1_0 } else { hi1_0 });
-    let line1_1: usize = 2 * (k1 + 1) + ((x1 < 1e0_f64) as usize);
-    let hi1_1: f64 = tri_piece(x1, ANCHOR1_4[line1_1], SPAN1_5[line1_1], 1e0_f64);
-    let scaled1_1: f64 = tri_piece(x1, ANCHOR1_4[line1_1], SPAN1_5[line1_1], LOWER1_6[k1 + 1]);
+    let left1_1: usize = ((x1 < 1e0_f64) as usize);
+    let line1_1: usize = 2 * (k1 + 1) + left1_1;
+    let hi1_1: f64 = tri_piece_uniform(x1, ANCHOR1_3[line1_1], left1_1, 5e-1_f64, 1e0_f64);
+    let scaled1_1: f64 = tri_piece_uniform(x1, ANCHOR1_3[line1_1], left1_1, 5e-1_f64, LOWER1_4[k1 + 1]);
     let lo1_1: f64 = (if scaled1_1 < hi1_1 { scaled1_1 } else { hi1_1 });
     let cell: usize = (k0) * 5 + k1;
     let mut sum1: f64 = 0e0_f64;
@@ -123,28 +118,28 @@ pub fn eval(input: &[f64; INPUTS]) -> [f64; OUTPUTS] {
     let mut sum4: f64 = 0e0_f64;
     let w5: f64 = (lo1_0 * lo0_0);
     let w6: f64 = (hi1_0 * hi0_0);
-    let mid7: f64 = 5e-1_f64 * (CONSEQUENT0_7[cell] + CONSEQUENT_UPPER0_8[cell]);
+    let mid7: f64 = 5e-1_f64 * (CONSEQUENT0_5[cell] + CONSEQUENT_UPPER0_6[cell]);
     sum1 = sum1 + w5 * mid7;
     sum2 = sum2 + w5;
     sum3 = sum3 + w6 * mid7;
     sum4 = sum4 + w6;
     let w8: f64 = (lo1_0 * lo0_1);
     let w9: f64 = (hi1_0 * hi0_1);
-    let mid10: f64 = 5e-1_f64 * (CONSEQUENT0_7[cell + 5] + CONSEQUENT_UPPER0_8[cell + 5]);
+    let mid10: f64 = 5e-1_f64 * (CONSEQUENT0_5[cell + 5] + CONSEQUENT_UPPER0_6[cell + 5]);
     sum1 = sum1 + w8 * mid10;
     sum2 = sum2 + w8;
     sum3 = sum3 + w9 * mid10;
     sum4 = sum4 + w9;
     let w11: f64 = (lo1_1 * lo0_0);
     let w12: f64 = (hi1_1 * hi0_0);
-    let mid13: f64 = 5e-1_f64 * (CONSEQUENT0_7[cell + 1] + CONSEQUENT_UPPER0_8[cell + 1]);
+    let mid13: f64 = 5e-1_f64 * (CONSEQUENT0_5[cell + 1] + CONSEQUENT_UPPER0_6[cell + 1]);
     sum1 = sum1 + w11 * mid13;
     sum2 = sum2 + w11;
     sum3 = sum3 + w12 * mid13;
     sum4 = sum4 + w12;
     let w14: f64 = (lo1_1 * lo0_1);
     let w15: f64 = (hi1_1 * hi0_1);
-    let mid16: f64 = 5e-1_f64 * (CONSEQUENT0_7[cell + 6] + CONSEQUENT_UPPER0_8[cell + 6]);
+    let mid16: f64 = 5e-1_f64 * (CONSEQUENT0_5[cell + 6] + CONSEQUENT_UPPER0_6[cell + 6]);
     sum1 = sum1 + w14 * mid16;
     sum2 = sum2 + w14;
     sum3 = sum3 + w15 * mid16;

@@ -34,8 +34,9 @@ pub const OUTPUT_MAX: [f64; OUTPUTS] = [1e0_f64];
 const NAN: f64 = f64::NAN;
 
 #[inline]
-fn tri_piece(x: f64, anchor: f64, span: f64, height: f64) -> f64 {
-    let v: f64 = height * ((x - anchor) / span);
+fn tri_piece_uniform(x: f64, anchor: f64, left: usize, width: f64, height: f64) -> f64 {
+    let q: f64 = height * ((x - anchor) / width);
+    let v: f64 = (if left != 0 { q } else { -q });
     return (if 0e0_f64 > v { 0e0_f64 } else { v });
 }
 
@@ -44,22 +45,12 @@ static ANCHOR0_1: [f64; 10] = [
     1e0_f64, 0e0_f64, 1.5e0_f64, 5e-1_f64,
 ];
 
-static SPAN0_2: [f64; 10] = [
-    (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64,
-    (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64,
-];
-
-static ANCHOR1_3: [f64; 10] = [
+static ANCHOR1_2: [f64; 10] = [
     (-5e-1_f64), (-1.5e0_f64), 0e0_f64, (-1e0_f64), 5e-1_f64, (-5e-1_f64),
     1e0_f64, 0e0_f64, 1.5e0_f64, 5e-1_f64,
 ];
 
-static SPAN1_4: [f64; 10] = [
-    (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64,
-    (-5e-1_f64), 5e-1_f64, (-5e-1_f64), 5e-1_f64,
-];
-
-static CONSEQUENT0_5: [f64; 25] = [
+static CONSEQUENT0_3: [f64; 25] = [
     (-1e0_f64), (-1e0_f64), (-1e0_f64), 5e-1_f64, 0e0_f64, (-1e0_f64),
     (-1e0_f64), (-5e-1_f64), 0e0_f64, 5e-1_f64, (-1e0_f64), (-5e-1_f64),
     0e0_f64, 5e-1_f64, 1e0_f64, (-5e-1_f64), 0e0_f64, 5e-1_f64,
@@ -83,30 +74,34 @@ pub fn eval(input: &[f64; INPUTS]) -> [f64; OUTPUTS] {
     let mut x1: f64 = input[1];
     // The two terms around each input (rule tables over partitions: every other term is 0 there).
     let k0: usize = ((x0 >= (-5e-1_f64)) as usize) + ((x0 >= 0e0_f64) as usize) + ((x0 >= 5e-1_f64) as usize);
-    let line0_0: usize = 2 * (k0) + ((x0 < (-1e0_f64)) as usize);
-    let g0_0: f64 = tri_piece(x0, ANCHOR0_1[line0_0], SPAN0_2[line0_0], 1e0_f64);
-    let line0_1: usize = 2 * (k0 + 1) + ((x0 < 1e0_f64) as usize);
-    let g0_1: f64 = tri_piece(x0, ANCHOR0_1[line0_1], SPAN0_2[line0_1], 1e0_f64);
+    let left0_0: usize = ((x0 < (-1e0_f64)) as usize);
+    let line0_0: usize = 2 * (k0) + left0_0;
+    let g0_0: f64 = tri_piece_uniform(x0, ANCHOR0_1[line0_0], left0_0, 5e-1_f64, 1e0_f64);
+    let left0_1: usize = ((x0 < 1e0_f64) as usize);
+    let line0_1: usize = 2 * (k0 + 1) + left0_1;
+    let g0_1: f64 = tri_piece_uniform(x0, ANCHOR0_1[line0_1], left0_1, 5e-1_f64, 1e0_f64);
     let k1: usize = ((x1 >= (-5e-1_f64)) as usize) + ((x1 >= 0e0_f64) as usize) + ((x1 >= 5e-1_f64) as usize);
-    let line1_0: usize = 2 * (k1) + ((x1 < (-1e0_f64)) as usize);
-    let g1_0: f64 = tri_piece(x1, ANCHOR1_3[line1_0], SPAN1_4[line1_0], 1e0_f64);
-    let line1_1: usize = 2 * (k1 + 1) + ((x1 < 1e0_f64) as usize);
-    let g1_1: f64 = tri_piece(x1, ANCHOR1_3[line1_1], SPAN1_4[line1_1], 1e0_f64);
+    let left1_0: usize = ((x1 < (-1e0_f64)) as usize);
+    let line1_0: usize = 2 * (k1) + left1_0;
+    let g1_0: f64 = tri_piece_uniform(x1, ANCHOR1_2[line1_0], left1_0, 5e-1_f64, 1e0_f64);
+    let left1_1: usize = ((x1 < 1e0_f64) as usize);
+    let line1_1: usize = 2 * (k1 + 1) + left1_1;
+    let g1_1: f64 = tri_piece_uniform(x1, ANCHOR1_2[line1_1], left1_1, 5e-1_f64, 1e0_f64);
     let cell: usize = (k0) * 5 + k1;
     let mut sum1: f64 = 0e0_f64;
     let mut sum2: f64 = 0e0_f64;
     let w3: f64 = (g1_0 * g0_0);
     sum1 = sum1 + w3;
-    sum2 = sum2 + w3 * CONSEQUENT0_5[cell];
+    sum2 = sum2 + w3 * CONSEQUENT0_3[cell];
     let w4: f64 = (g1_0 * g0_1);
     sum1 = sum1 + w4;
-    sum2 = sum2 + w4 * CONSEQUENT0_5[cell + 5];
+    sum2 = sum2 + w4 * CONSEQUENT0_3[cell + 5];
     let w5: f64 = (g1_1 * g0_0);
     sum1 = sum1 + w5;
-    sum2 = sum2 + w5 * CONSEQUENT0_5[cell + 1];
+    sum2 = sum2 + w5 * CONSEQUENT0_3[cell + 1];
     let w6: f64 = (g1_1 * g0_1);
     sum1 = sum1 + w6;
-    sum2 = sum2 + w6 * CONSEQUENT0_5[cell + 6];
+    sum2 = sum2 + w6 * CONSEQUENT0_3[cell + 6];
 
     // Output 'U'.
     let mut y0: f64 = sum2 / (if sum1 > 0e0_f64 { sum1 } else { f64::NAN });
