@@ -408,7 +408,15 @@ impl<'a> Gen<'a> {
                 s.outputs().len(),
                 s.blocks().iter().map(|b| b.rules.len()).sum::<usize>()
             ),
-            "Semantics: fuzzy_core::Plan::eval, operation for operation in its order.".to_string(),
+            if self.window().is_some() {
+                "Semantics: fuzzy_core::Plan::eval's, as a rule table over partitions: only the \
+                 2^n rules around the point are summed, in rule order (every other rule's \
+                 strength is 0, which adds nothing)."
+                    .to_string()
+            } else {
+                "Semantics: fuzzy_core::Plan::eval, operation for operation in its order."
+                    .to_string()
+            },
         ];
         for input in s.inputs() {
             lines.push(format!(

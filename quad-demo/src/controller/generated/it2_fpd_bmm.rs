@@ -2,7 +2,7 @@
 //! Do not edit: regenerate from the source instead.
 //! 
 //! System 'IT2-FPD', interval type-2, 2 inputs, 1 outputs, 25 rules.
-//! Semantics: fuzzy_core::Plan::eval, operation for operation in its order.
+//! Semantics: fuzzy_core::Plan::eval's, as a rule table over partitions: only the 2^n rules around the point are summed, in rule order (every other rule's strength is 0, which adds nothing).
 //! Input 'E' in [-1, 1]: out of range evaluated as given.
 //! Input 'dE' in [-1, 1]: out of range evaluated as given.
 //! NaN input: every output NaN.
