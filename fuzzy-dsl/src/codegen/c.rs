@@ -1,6 +1,6 @@
 //! C99 spelling of the generated code, and the layout of `NAME.h` and `NAME.c`.
 
-use super::syntax::{bounds, names, Param, Syntax, Variable};
+use super::syntax::{any_of, bounds, names, Param, Syntax, Variable};
 use super::{Float, Interface};
 use std::fmt::Write as _;
 
@@ -237,7 +237,8 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
     let bounds = |vars: &[Variable], pick: fn(&Variable) -> f64| bounds(&C, *float, vars, pick);
     // Straight-line code is inlined into the batch's loop, which vectorizes then; code
     // optimized for size keeps one copy.
-    let inline = if has_loops(interface) {
+    let loops = has_loops(interface);
+    let inline = if loops {
         format!("#define {upper}_INLINE\n\n")
     } else {
         format!(
@@ -275,19 +276,11 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
         bounds(outputs, |v| v.1),
         bounds(outputs, |v| v.2),
         C.nan(*float),
-        refused_expr(refusals),
-        batch_body(interface, state_arg),
+        // `|`, not `||`: no branch in a batch's loop.
+        any_of(refusals, " | ", "0"),
+        batch_body(interface, state_arg, loops),
     );
     vec![(format!("{name}.h"), h), (format!("{name}.c"), c)]
-}
-
-/// The refusals as one expression (`|`, not `||`: no branch in a batch's loop).
-fn refused_expr(refusals: &[String]) -> String {
-    if refusals.is_empty() {
-        return "0".to_string();
-    }
-    let parts: Vec<String> = refusals.iter().map(|r| format!("({r})")).collect();
-    parts.join(" | ")
 }
 
 /// True when the helpers or the body loop (C spells every loop the generator writes
@@ -305,7 +298,7 @@ fn has_loops(interface: &Interface<'_>) -> bool {
 /// NaN. A stateful system's points depend on the ones before, and a loop (sampling,
 /// sorting, iterating) is not to be run on a refused point, so those evaluate point by
 /// point through `NAME_eval`.
-fn batch_body(interface: &Interface<'_>, state_arg: &str) -> String {
+fn batch_body(interface: &Interface<'_>, state_arg: &str, loops: bool) -> String {
     let Interface {
         name,
         float,
@@ -314,7 +307,6 @@ fn batch_body(interface: &Interface<'_>, state_arg: &str) -> String {
         stateful,
         ..
     } = interface;
-    let loops = has_loops(interface);
     let t = C.float_type(*float);
     let upper = name.to_ascii_uppercase();
     let mut text = String::new();

@@ -177,24 +177,20 @@ impl<'a> Gen<'a> {
     /// same value for a positive height, since multiplying by it keeps the order, rounding
     /// too; and no product after a select, which a compiler would move into its arms.
     fn lines(&mut self, shape: &Shape, x: &str, height: f64) -> Option<String> {
-        if !(height > 0.0 && height.is_finite()) {
+        if !(has_lines(shape) && height > 0.0 && height.is_finite()) {
             return None;
         }
         let (name, params, lines): (_, &[f64], _) = match shape {
-            Shape::Triangle { a, b, c } if is_finite_increasing(&[*a, *b, *c]) => (
+            Shape::Triangle { a, b, c } => (
                 "mf_triangle_lines",
                 &[*a, *b, *c][..],
                 ("(x - p0) / (p1 - p0)", "(p2 - x) / (p2 - p1)"),
             ),
-            Shape::Trapezoid { a, b, c, d }
-                if is_finite_increasing(&[*a, *b, *d]) && b <= c && c < d =>
-            {
-                (
-                    "mf_trapezoid_lines",
-                    &[*a, *b, *c, *d][..],
-                    ("(x - p0) / (p1 - p0)", "(p3 - x) / (p3 - p2)"),
-                )
-            }
+            Shape::Trapezoid { a, b, c, d } => (
+                "mf_trapezoid_lines",
+                &[*a, *b, *c, *d][..],
+                ("(x - p0) / (p1 - p0)", "(p3 - x) / (p3 - p2)"),
+            ),
             _ => return None,
         };
         let trapezoid = params.len() == 4;
@@ -631,18 +627,26 @@ impl<'a> Gen<'a> {
 }
 
 /// Strictly increasing finite values.
-fn is_finite_increasing(values: &[f64]) -> bool {
+pub(super) fn is_finite_increasing(values: &[f64]) -> bool {
     values.iter().all(|v| v.is_finite()) && values.windows(2).all(|w| w[0] < w[1])
 }
 
-/// True when a function's grade is never NaN at a number (infinities included) and lies in
-/// [0, 1]: the shapes written as lines above, and Gaussians of finite, non-zero width.
-pub(super) fn is_plain(mf: &Mf) -> bool {
-    let shape = match *mf.shape() {
+/// True for the shapes `Gen::lines` writes: triangles and trapezoids of finite, increasing
+/// parameters.
+fn has_lines(shape: &Shape) -> bool {
+    match *shape {
         Shape::Triangle { a, b, c } => is_finite_increasing(&[a, b, c]),
         Shape::Trapezoid { a, b, c, d } => is_finite_increasing(&[a, b, d]) && b <= c && c < d,
-        Shape::Gaussian { mean, sigma } => mean.is_finite() && sigma.is_finite() && sigma != 0.0,
         _ => false,
+    }
+}
+
+/// True when a function's grade is never NaN at a number (infinities included) and lies in
+/// [0, 1]: the shapes written as lines, and Gaussians of finite, non-zero width.
+pub(super) fn is_plain(mf: &Mf) -> bool {
+    let shape = match *mf.shape() {
+        Shape::Gaussian { mean, sigma } => mean.is_finite() && sigma.is_finite() && sigma != 0.0,
+        ref other => has_lines(other),
     };
     shape && (0.0..=1.0).contains(&mf.height())
 }

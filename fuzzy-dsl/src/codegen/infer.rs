@@ -28,7 +28,6 @@ impl<'a> Gen<'a> {
         method: OutputMethod,
     ) -> Result<(), CodegenError> {
         let output = &self.system.outputs()[k];
-        let weighted_sum = output.defuzzifier == Defuzzifier::WeightedSum;
         let zero = self.num(0.0);
         let (sw, swz) = (format!("sw{k}"), format!("swz{k}"));
         self.body.var(&sw, &zero);
@@ -97,17 +96,23 @@ impl<'a> Gen<'a> {
                 }
             }
         }
-        // Selects rather than a branch around the division, which a compiler may not
-        // make conditional (it could trap): nothing fired divides by NaN, giving NaN.
-        let fired = format!("{sw} > {zero}");
-        let value = if weighted_sum {
-            self.syntax.select(&fired, &swz, y)
+        self.set_weighted(k, &sw, &swz, y);
+        Ok(())
+    }
+
+    /// `y` (NaN until set) from the sums of strengths `sw` and of weighted conclusions
+    /// `swz` of output `k`: their quotient, or `swz` for a weighted sum, where something
+    /// fired. Selects rather than a branch around the division, which a compiler may not
+    /// make conditional (it could trap): nothing fired divides by NaN, giving NaN.
+    pub(super) fn set_weighted(&mut self, k: usize, sw: &str, swz: &str, y: &str) {
+        let fired = format!("{sw} > {}", self.num(0.0));
+        let value = if self.system.outputs()[k].defuzzifier == Defuzzifier::WeightedSum {
+            self.syntax.select(&fired, swz, y)
         } else {
             let nan = self.syntax.nan(self.float);
-            format!("{swz} / {}", self.syntax.select(&fired, &sw, &nan))
+            format!("{swz} / {}", self.syntax.select(&fired, sw, &nan))
         };
         self.body.set(y, &value);
-        Ok(())
     }
 
     /// A type-1 term's crisp conclusion at strength `g`: the constant, the linear function,

@@ -255,6 +255,7 @@ pub fn generate(system: &System, options: &Options) -> Result<Generated, Codegen
         helpers: Vec::new(),
         tables: String::new(),
         refusals: Vec::new(),
+        windowed: false,
         uses_math: false,
         n_tables: 0,
         stateful: system
@@ -317,6 +318,8 @@ struct Gen<'a> {
     tables: String,
     /// The admission's refusals ([`Interface::refusals`]).
     refusals: Vec<String>,
+    /// True when the body goes through the window of rules (`window.rs`).
+    windowed: bool,
     uses_math: bool,
     n_tables: usize,
     /// True when an output's no-fire policy or a formula reads the previous outputs.
@@ -408,7 +411,7 @@ impl<'a> Gen<'a> {
                 s.outputs().len(),
                 s.blocks().iter().map(|b| b.rules.len()).sum::<usize>()
             ),
-            if self.window().is_some() {
+            if self.windowed {
                 "Semantics: fuzzy_core::Plan::eval's, as a rule table over partitions: only the \
                  2^n rules around the point are summed, in rule order (every other rule's \
                  strength is 0, which adds nothing)."

@@ -1,7 +1,7 @@
 //! Rust spelling of the generated code (`#![no_std]`-compatible, `libm` for the elementary
 //! functions), and the layout of `NAME.rs`.
 
-use super::syntax::{bounds, names, Param, Syntax, Variable};
+use super::syntax::{any_of, bounds, names, Param, Syntax, Variable};
 use super::{Float, Interface};
 use std::fmt::Write as _;
 
@@ -253,18 +253,9 @@ pub(crate) fn files(interface: &Interface<'_>) -> Vec<(String, String)> {
         names(outputs),
         bounds(outputs, |v| v.1),
         bounds(outputs, |v| v.2),
-        refused_expr(refusals),
+        any_of(refusals, " || ", "false"),
     );
     vec![(format!("{name}.rs"), text)]
-}
-
-/// The refusals as one expression.
-fn refused_expr(refusals: &[String]) -> String {
-    if refusals.is_empty() {
-        return "false".to_string();
-    }
-    let parts: Vec<String> = refusals.iter().map(|r| format!("({r})")).collect();
-    parts.join(" || ")
 }
 
 /// Line comments from comment lines.

@@ -280,3 +280,12 @@ pub(crate) fn bounds(
         .collect::<Vec<_>>()
         .join(", ")
 }
+
+/// Conditions joined by the operator `or`, each bracketed; `none` where there are none.
+pub(crate) fn any_of(conditions: &[String], or: &str, none: &str) -> String {
+    if conditions.is_empty() {
+        return none.to_string();
+    }
+    let parts: Vec<String> = conditions.iter().map(|c| format!("({c})")).collect();
+    parts.join(or)
+}

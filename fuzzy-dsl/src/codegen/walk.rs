@@ -9,11 +9,11 @@ impl<'a> Gen<'a> {
         let s = self.system;
         self.check_supported()?;
         if let Some(window) = self.window() {
-            self.window_body(&window);
+            self.windowed = true;
+            self.window_body(&window)?;
             self.body.text = indented(&self.body.text);
             return Ok(());
         }
-        let refuse = self.syntax.refuse();
         self.admit();
         // Grades of the terms some live rule reads (dead terms are gone).
         let live = self.live_rules();
@@ -42,15 +42,30 @@ impl<'a> Gen<'a> {
             }
             self.activate(block.activation, first..rule_idx, &live);
         }
-        // Outputs in order; a refusal under `NoFire::Error` makes every output NaN.
-        let any_error = s.outputs().iter().any(|o| o.no_fire == NoFire::Error);
+        self.outputs(|g, k| g.output(k, &live))?;
+        self.body.text = indented(&self.body.text);
+        Ok(())
+    }
+
+    /// The end of the body: every output in order, each written by `output`; a refusal
+    /// under `NoFire::Error` makes every output NaN.
+    pub(super) fn outputs(
+        &mut self,
+        mut output: impl FnMut(&mut Self, usize) -> Result<(), CodegenError>,
+    ) -> Result<(), CodegenError> {
+        let any_error = self
+            .system
+            .outputs()
+            .iter()
+            .any(|o| o.no_fire == NoFire::Error);
         if any_error {
             self.body.flag("refused", false);
         }
-        for output_idx in 0..s.outputs().len() {
-            self.output(output_idx, &live)?;
+        for k in 0..self.system.outputs().len() {
+            output(self, k)?;
         }
         if any_error {
+            let refuse = self.syntax.refuse();
             self.body.if_("refused");
             self.body.line(&refuse);
             self.body.close();
@@ -58,28 +73,24 @@ impl<'a> Gen<'a> {
         if self.lang == Lang::C {
             self.body.line("return;");
         }
-        self.body.text = indented(&self.body.text);
         Ok(())
     }
 
     /// The inputs admitted as `InputPlan::admit` does. The points it refuses (NaN, or out
     /// of range under `Error`) are the language layout's test before the body
-    /// ([`Interface::refusals`], recorded once), so that a batch can run the body on every
-    /// point and overwrite the refused ones after.
+    /// ([`Interface::refusals`]), so that a batch can run the body on every point and
+    /// overwrite the refused ones after.
     pub(super) fn admit(&mut self) {
-        let record = self.refusals.is_empty();
         for (i, input) in self.system.inputs().iter().enumerate() {
             let (min, max) = input.range();
             let (lo, hi) = (self.num(min), self.num(max));
             let x = format!("x{i}");
             let value = self.input_ref(i);
-            if record {
-                if input.out_of_range() == OutOfRange::Error {
-                    self.refusals
-                        .push(format!("{value} < {lo} || {value} > {hi}"));
-                }
-                self.refusals.push(format!("{value} != {value}"));
+            if input.out_of_range() == OutOfRange::Error {
+                self.refusals
+                    .push(format!("{value} < {lo} || {value} > {hi}"));
             }
+            self.refusals.push(format!("{value} != {value}"));
             self.body.var(&x, &value);
             if input.out_of_range() == OutOfRange::Clamp {
                 self.body.if_(&format!("{x} < {lo}"));

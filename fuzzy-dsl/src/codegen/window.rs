@@ -7,6 +7,8 @@
 //! no branch and no loop: the batch's loop vectorizes it across points (tables read by a
 //! computed index become gathers).
 
+use super::grade::is_finite_increasing;
+use super::walk::collect_terms;
 use super::*;
 
 /// How a system's rules lie on the grid of its inputs' terms.
@@ -75,10 +77,12 @@ impl<'a> Gen<'a> {
         if block.rules.len() != n_cells {
             return None;
         }
+        // Rule 0 reads each input once, and every rule has its shape.
         let shape = signature(&block.rules[0].antecedent)?;
-        let mut reads = vec![0; sizes.len()];
-        count_reads(&block.rules[0].antecedent, &mut reads);
-        if reads.iter().any(|&n| n != 1) {
+        let mut reads = Vec::new();
+        collect_terms(&block.rules[0].antecedent, &mut reads);
+        reads.sort_unstable();
+        if !reads.iter().map(|r| r.0).eq(0..sizes.len()) {
             return None;
         }
         let mut rule_at = vec![usize::MAX; n_cells];
@@ -87,10 +91,11 @@ impl<'a> Gen<'a> {
             if !weight_ok || signature(&rule.antecedent)? != shape {
                 return None;
             }
-            let mut terms = vec![usize::MAX; sizes.len()];
-            leaves(&rule.antecedent, &mut terms);
+            let mut terms = Vec::new();
+            collect_terms(&rule.antecedent, &mut terms);
+            terms.sort_unstable();
             let mut cell = 0;
-            for (i, &t) in terms.iter().enumerate() {
+            for &(i, t) in &terms {
                 cell = cell * sizes[i] + position[i][t];
             }
             if rule_at[cell] != usize::MAX {
@@ -161,7 +166,7 @@ impl<'a> Gen<'a> {
 
     /// The body through `window`: admission, the window per input, its rules in rule
     /// order, the outputs finished as in the dense body.
-    pub(super) fn window_body(&mut self, window: &Window) {
+    pub(super) fn window_body(&mut self, window: &Window) -> Result<(), CodegenError> {
         let s = self.system;
         let block = &s.blocks()[0];
         self.admit();
@@ -363,41 +368,20 @@ impl<'a> Gen<'a> {
                 add(self, 3, wh);
             }
         }
-        let any_error = s.outputs().iter().any(|o| o.no_fire == NoFire::Error);
-        if any_error {
-            self.body.flag("refused", false);
-        }
-        for (k, sum) in sums.iter().enumerate() {
-            let y = format!("y{k}");
-            self.body.blank();
-            self.body
-                .comment(&format!("Output '{}'.", s.outputs()[k].name()));
-            if self.two() {
-                self.body.var(&y, &self.syntax.nan(self.float));
-                self.point_of_sums(s.outputs()[k].reducer, sum, &y, true);
+        let outputs = s.outputs();
+        self.outputs(|g, k| {
+            let (y, sum) = (format!("y{k}"), &sums[k]);
+            g.body.blank();
+            g.body.comment(&format!("Output '{}'.", outputs[k].name()));
+            g.body.var(&y, &g.syntax.nan(g.float));
+            if g.two() {
+                g.point_of_sums(outputs[k].reducer, sum, &y, true);
             } else {
-                let (sw, swz) = (&sum[0], &sum[1]);
-                let fired = format!("{sw} > {zero}");
-                let value = if s.outputs()[k].defuzzifier == Defuzzifier::WeightedSum {
-                    self.syntax
-                        .select(&fired, swz, &self.syntax.nan(self.float))
-                } else {
-                    let nan = self.syntax.nan(self.float);
-                    format!("{swz} / {}", self.syntax.select(&fired, sw, &nan))
-                };
-                self.body.var(&y, &value);
+                g.set_weighted(k, &sum[0], &sum[1], &y);
             }
-            self.finish(k, &y);
-        }
-        if any_error {
-            let refuse = self.syntax.refuse();
-            self.body.if_("refused");
-            self.body.line(&refuse);
-            self.body.close();
-        }
-        if self.lang == Lang::C {
-            self.body.line("return;");
-        }
+            g.finish(k, &y);
+            Ok(())
+        })
     }
 
     /// A table of factors by position, or `None` (no table) when every one is 1.
@@ -528,8 +512,7 @@ fn partition(mfs: Vec<&IntervalMf>) -> Option<Vec<usize>> {
         };
         lower_height(interval)?;
         let h = mf.height();
-        let ok = a.is_finite() && c.is_finite() && a < b && b < c && h > 0.0 && h <= 1.0;
-        if !ok {
+        if !(is_finite_increasing(&[a, b, c]) && h > 0.0 && h <= 1.0) {
             return None;
         }
         corners.push((b, a, c, t));
@@ -569,29 +552,5 @@ fn signature(a: &Antecedent) -> Option<String> {
         Antecedent::Is { input, hedges, .. } if hedges.is_empty() => Some(input.0.to_string()),
         Antecedent::And(x, y) => Some(format!("({} {})", signature(x)?, signature(y)?)),
         _ => None,
-    }
-}
-
-/// The term of each input an `and` of terms reads.
-fn leaves(a: &Antecedent, terms: &mut [usize]) {
-    match a {
-        Antecedent::Is { input, term, .. } => terms[input.0] = term.0,
-        Antecedent::And(x, y) | Antecedent::Or(x, y) => {
-            leaves(x, terms);
-            leaves(y, terms);
-        }
-        Antecedent::Not(inner) => leaves(inner, terms),
-    }
-}
-
-/// How many leaves of an `and` of terms read each input.
-fn count_reads(a: &Antecedent, reads: &mut [usize]) {
-    match a {
-        Antecedent::Is { input, .. } => reads[input.0] += 1,
-        Antecedent::And(x, y) | Antecedent::Or(x, y) => {
-            count_reads(x, reads);
-            count_reads(y, reads);
-        }
-        Antecedent::Not(inner) => count_reads(inner, reads),
     }
 }

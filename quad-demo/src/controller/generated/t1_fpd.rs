@@ -104,7 +104,8 @@ pub fn eval(input: &[f64; INPUTS]) -> [f64; OUTPUTS] {
     sum2 = sum2 + w6 * CONSEQUENT0_3[cell + 6];
 
     // Output 'U'.
-    let mut y0: f64 = sum2 / (if sum1 > 0e0_f64 { sum1 } else { f64::NAN });
+    let mut y0: f64 = f64::NAN;
+    y0 = sum2 / (if sum1 > 0e0_f64 { sum1 } else { f64::NAN });
     out[0] = y0;
     out
 }
