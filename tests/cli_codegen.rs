@@ -10,6 +10,18 @@ fn out_dir(tag: &str) -> std::path::PathBuf {
     dir
 }
 
+/// `fuzzy codegen SYSTEM --lang LANG --check --points POINTS EXTRA...` succeeds and prints
+/// a report starting with `report`.
+fn assert_check(system: &str, lang: &str, points: &str, extra: &[&str], report: &str) {
+    let mut args = vec![
+        "codegen", system, "--lang", lang, "--check", "--points", points,
+    ];
+    args.extend_from_slice(extra);
+    let run = fuzzy(&args, None);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(run.stdout.starts_with(report), "{lang}: {}", run.stdout);
+}
+
 #[test]
 fn writes_the_c_header_and_source() {
     let dir = out_dir("c");
@@ -41,7 +53,6 @@ fn writes_the_c_header_and_source() {
     // The header comment names the source, the generator and the semantics.
     assert!(c.contains("from quad-demo/controllers/it2_fpd.fz") && c.contains("fuzzy-dsl"));
     assert!(c.contains("type reducer km"), "{c}");
-    // Constant consequents: the sort orders are tables, no sorting at run time.
     // Constant consequents: their sorted order is a table, no sorting at run time.
     assert!(c.contains("LC0_") && !c.contains("sort_indices"));
     assert!(!c.contains("malloc"));
@@ -76,26 +87,28 @@ fn writes_a_rust_module_with_the_default_name() {
 
 #[test]
 fn check_prints_the_largest_difference() {
-    let run = fuzzy(
-        &[
-            "codegen",
-            "quad-demo/controllers/it2_fpd.fz",
-            "--lang",
-            "c",
-            "--check",
-            "--points",
-            "2000",
-            "--reducer",
-            "bmm",
-        ],
-        None,
+    assert_check(
+        "quad-demo/controllers/it2_fpd.fz",
+        "c",
+        "2000",
+        &["--reducer", "bmm"],
+        "2000 points, 2000 of 2000 values bit for bit; largest difference 0e0",
     );
-    assert_eq!(run.code, 0, "{}", run.stderr);
-    assert!(
-        run.stdout
-            .starts_with("2000 points, 2000 of 2000 values bit for bit; largest difference 0e0"),
-        "{}",
-        run.stdout
+    // Formula consequents, one reading the outputs before it: bit for bit.
+    assert_check(
+        "tests/data/conformance/fuzzylite/takagi-sugeno/approximation.fll",
+        "c",
+        "2000",
+        &[],
+        "2000 points, 6000 of 6000 values bit for bit; largest difference 0e0",
+    );
+    // Every type reducer is generated: EKM, bit for bit.
+    assert_check(
+        "quad-demo/controllers/it2_fpd.fz",
+        "c",
+        "2000",
+        &["--reducer", "ekm"],
+        "2000 points, 2000 of 2000 values bit for bit",
     );
 }
 
@@ -159,48 +172,6 @@ rules { if a is lo then y is down  if a is hi then y is up }
     assert!(!std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("unused")
         .exists());
-    // Formula consequents, one reading the outputs before it: bit for bit.
-    let run = fuzzy(
-        &[
-            "codegen",
-            "tests/data/conformance/fuzzylite/takagi-sugeno/approximation.fll",
-            "--lang",
-            "c",
-            "--check",
-            "--points",
-            "2000",
-        ],
-        None,
-    );
-    assert_eq!(run.code, 0, "{}", run.stderr);
-    assert!(
-        run.stdout
-            .starts_with("2000 points, 6000 of 6000 values bit for bit; largest difference 0e0"),
-        "{}",
-        run.stdout
-    );
-    // Every type reducer is generated: EKM, bit for bit.
-    let run = fuzzy(
-        &[
-            "codegen",
-            "quad-demo/controllers/it2_fpd.fz",
-            "--lang",
-            "c",
-            "--reducer",
-            "ekm",
-            "--check",
-            "--points",
-            "2000",
-        ],
-        None,
-    );
-    assert_eq!(run.code, 0, "{}", run.stderr);
-    assert!(
-        run.stdout
-            .starts_with("2000 points, 2000 of 2000 values bit for bit"),
-        "{}",
-        run.stdout
-    );
 }
 
 #[test]
@@ -245,24 +216,12 @@ fn usage_errors() {
 #[test]
 fn check_covers_both_bisectors() {
     for lang in ["c", "rust"] {
-        let run = fuzzy(
-            &[
-                "codegen",
-                "tests/data/cli/codegen_bisector.fz",
-                "--lang",
-                lang,
-                "--check",
-                "--points",
-                "3000",
-            ],
-            None,
-        );
-        assert_eq!(run.code, 0, "{}", run.stderr);
-        assert!(
-            run.stdout
-                .starts_with("3000 points, 6000 of 6000 values bit for bit"),
-            "{lang}: {}",
-            run.stdout
+        assert_check(
+            "tests/data/cli/codegen_bisector.fz",
+            lang,
+            "3000",
+            &[],
+            "3000 points, 6000 of 6000 values bit for bit",
         );
     }
 }
